@@ -62,6 +62,7 @@ int Run(int argc, char** argv) {
 
   RegisterDoctorCommand(app, context);
   RegisterExportCommand(app, context);
+  RegisterDriveCommand(app, context);
   RegisterRenderCommand(app, context);
   RegisterBenchCommand(app, context);
   RegisterStubCommands(app, context);

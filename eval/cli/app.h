@@ -57,6 +57,8 @@ CLI::App* AddCommand(CLI::App& parent, const std::string& name, const std::strin
 void RegisterStubCommands(CLI::App& app, Context& context);
 void RegisterDoctorCommand(CLI::App& app, Context& context);
 void RegisterExportCommand(CLI::App& app, Context& context);
+/// `drive` (drive_command.cpp).
+void RegisterDriveCommand(CLI::App& app, Context& context);
 /// `render` (render_command.cpp) and `bench` (bench_command.cpp).
 void RegisterRenderCommand(CLI::App& app, Context& context);
 void RegisterBenchCommand(CLI::App& app, Context& context);

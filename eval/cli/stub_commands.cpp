@@ -40,11 +40,6 @@ void RegisterStubCommands(CLI::App& app, Context& context) {
   scene->require_subcommand(1);
 
 
-  CLI::App* drive = Stub(app, "drive", "drive", "Record a simulated drive", context);
-  drive->add_option("config", a->input, "Drive config (YAML)")->required();
-  drive->add_option("-o,--output", a->output, "Drive folder")->required();
-  drive->add_flag("--resume", a->resume, "Continue an interrupted drive");
-  drive->add_flag("--export-labels", a->export_labels, "Also write the noisy label images");
 
   // `map` has the subcommand `info` (map_info_command.cpp): the stub callback runs only when
   // `map` itself was asked for, not after `map info`.

@@ -1,4 +1,4 @@
 semnav_module(sim/drive LAYER sim
-  SOURCES drive_folder.cpp camera_sensor.cpp drive_reader.cpp
-  DEPS nav/core
-  EXTERNAL nlohmann_json::nlohmann_json OpenImageIO::OpenImageIO)
+  SOURCES drive_folder.cpp camera_sensor.cpp drive_reader.cpp drive_options.cpp drive_generator.cpp
+  DEPS nav/core scenes sim/scene sim/render sim/trajectory sim/sensors sim/segmentation
+  EXTERNAL nlohmann_json::nlohmann_json OpenImageIO::OpenImageIO TBB::tbb)

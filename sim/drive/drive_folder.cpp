@@ -15,6 +15,7 @@ namespace semnav::sim {
 namespace {
 
 constexpr std::size_t kMaxDriveFileBytes = std::size_t{1} << 30;
+constexpr std::string_view kCheckpointPrefix = "checkpoint ";
 
 bool SafeRelativePath(const std::string& p) {
   if (p.empty() || p.front() == '/' || p.find('\\') != std::string::npos) return false;
@@ -52,6 +53,14 @@ DriveFolderWriter::DriveFolderWriter(std::filesystem::path root, bool resume)
   // Only newline-terminated lines count: a line cut short by a crash names no finished file.
   for (std::size_t end; (end = log.find('\n', start)) != std::string::npos; start = end + 1) {
     const std::string line = log.substr(start, end - start);
+    if (line.starts_with(kCheckpointPrefix)) {
+      const std::size_t space = line.find(' ', kCheckpointPrefix.size());
+      if (space != std::string::npos) {
+        checkpoints_[line.substr(kCheckpointPrefix.size(), space - kCheckpointPrefix.size())] =
+            line.substr(space + 1);
+      }
+      continue;
+    }
     if (line.size() < 66 || line[64] != ' ') continue;
     const std::string hash = line.substr(0, 64);
     const std::string path = line.substr(65);
@@ -100,6 +109,21 @@ void DriveFolderWriter::WriteFile(const std::string& relative_path, std::string_
   WriteFileAtomic(root_ / relative_path, bytes);
   AppendToLog(hash + " " + relative_path);
   files_[relative_path] = hash;
+}
+
+void DriveFolderWriter::Checkpoint(const std::string& key, const std::string& value) {
+  if (key.empty() || key.find_first_of(" \n\r") != std::string::npos ||
+      value.find_first_of("\n\r") != std::string::npos) {
+    throw InternalError("bad checkpoint key '" + key + "'");
+  }
+  AppendToLog(std::string(kCheckpointPrefix) + key + " " + value);
+  checkpoints_[key] = value;
+}
+
+std::optional<std::string> DriveFolderWriter::CheckpointValue(const std::string& key) const {
+  const auto it = checkpoints_.find(key);
+  if (it == checkpoints_.end()) return std::nullopt;
+  return it->second;
 }
 
 void DriveFolderWriter::Finish(nlohmann::json fields) {

@@ -3,7 +3,8 @@
 //
 // Every file goes to a temporary name, is fsync'd and renamed (WriteFileAtomic); after each
 // file a line "<sha256> <relative path>" is appended to `progress.log` and fsync'd, so the log
-// never names a file that is not complete. `manifest.json` (config echo, seeds, versions and
+// never names a file that is not complete; checkpoint lines carry the state a resumed run
+// continues from. `manifest.json` (config echo, seeds, versions and
 // the sha256 of every file, sorted by path) is written last, atomically: a folder without it
 // is an incomplete drive. Resuming replays the log, re-hashes each file it names and keeps
 // those that still match, so a resumed drive ends with exactly the manifest an uninterrupted
@@ -11,6 +12,7 @@
 
 #include <filesystem>
 #include <map>
+#include <optional>
 #include <string>
 #include <string_view>
 
@@ -49,6 +51,13 @@ class DriveFolderWriter {
   /// {path: sha256} of every file written or kept. Fails if the drive is already complete.
   void Finish(nlohmann::json fields);
 
+  /// Appends "checkpoint <key> <value>" to the progress log: state a resumed run needs to
+  /// continue exactly (e.g. auto-exposure after a frame), logged after the files it belongs
+  /// to. `key` is non-empty without spaces or newlines; `value` has no newline.
+  void Checkpoint(const std::string& key, const std::string& value);
+  /// The last value logged for `key` (by this or an earlier run), or nullopt.
+  std::optional<std::string> CheckpointValue(const std::string& key) const;
+
   /// sha256 of each file so far, by relative path.
   const std::map<std::string, std::string>& files() const { return files_; }
 
@@ -58,6 +67,7 @@ class DriveFolderWriter {
   std::filesystem::path root_;
   DriveFolderState state_;
   std::map<std::string, std::string> files_;
+  std::map<std::string, std::string> checkpoints_;
 };
 
 }  // namespace semnav::sim

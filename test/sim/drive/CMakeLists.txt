@@ -1,1 +1,2 @@
-semnav_test(sim/drive SOURCES drive_folder_test.cpp drive_reader_test.cpp DEPS sim/drive sim/sensors)
+semnav_test(sim/drive SOURCES drive_folder_test.cpp drive_reader_test.cpp drive_generator_test.cpp
+  DEPS sim/drive sim/sensors)

@@ -10,6 +10,7 @@
 #include "test/sim/sensors/noise_statistics.h"
 #include "test/sim/trajectory/test_routes.h"
 #include "test/support/process.h"
+#include "test/support/strapdown.h"
 
 namespace semnav::sim {
 namespace {
@@ -20,63 +21,25 @@ const GeoReference kGeo{40.3486, -74.6594, 30.0};  // Princeton, NJ
 
 std::filesystem::path SensorsDir() { return test::SourceDir() / "configs" / "sensors"; }
 
-// Strapdown state on SO(3) x R3 x R3.
-struct NavState {
-  Eigen::Vector4d q;  // world_from_body quaternion (w, x, y, z)
-  Eigen::Vector3d v, p;
-};
-struct NavRate {
-  Eigen::Vector4d dq;
-  Eigen::Vector3d dv, dp;
-};
-
-Eigen::Quaterniond ToQuat(const Eigen::Vector4d& q) {
-  return Eigen::Quaterniond(q[0], q[1], q[2], q[3]).normalized();
-}
-
-NavRate Rate(const NavState& s, const Eigen::Vector3d& w, const Eigen::Vector3d& f,
-             const Eigen::Vector3d& g) {
-  const Eigen::Quaterniond q = ToQuat(s.q);
-  const Eigen::Quaterniond dq = q * Eigen::Quaterniond(0.0, w.x(), w.y(), w.z());
-  return {0.5 * Eigen::Vector4d(dq.w(), dq.x(), dq.y(), dq.z()), q * f + g, s.v};
-}
-
-NavState Step(const NavState& s, const NavRate& r, double h) {
-  return {s.q + h * r.dq, s.v + h * r.dv, s.p + h * r.dp};
-}
-
-// Integrates samples k0 .. k0 + n (RK4, cubic interpolation of the samples at the midpoints)
-// from the true state at sample k0; returns the largest position error against the truth.
+// Integrates samples k0 .. k0 + n from the true state at sample k0 (test/support/strapdown.h);
+// returns the largest position error against the truth.
 double StrapdownMaxError(const Trajectory& tr, const ImuSimulator& imu, std::int64_t k0,
                          int n, double* max_attitude_error) {
   const std::vector<ImuReading> r = imu.Generate(k0 - 1, n + 3);  // one sample either side
-  auto sample = [&](int i) -> const ImuSample& { return r[static_cast<std::size_t>(i + 1)].sample; };
+  std::vector<ImuSample> samples;
+  for (const ImuReading& reading : r) samples.push_back(reading.sample);
   const TrajectoryState s0 = tr.Evaluate(imu.SampleTimeNs(k0));
-  const Eigen::Quaterniond q0 = s0.world_from_body.rotation;
-  NavState x{Eigen::Vector4d(q0.w(), q0.x(), q0.y(), q0.z()), s0.v_world_m_s,
-             s0.world_from_body.translation};
-  const double h = 1.0 / imu.rate_hz();
-  const Eigen::Vector3d g = imu.gravity_world();
+  const std::vector<test::StrapdownState> states = test::IntegrateStrapdown(
+      samples, 1, static_cast<std::size_t>(n), 1.0 / imu.rate_hz(), imu.gravity_world(),
+      {s0.world_from_body.rotation, s0.v_world_m_s, s0.world_from_body.translation});
   double max_error = 0.0;
   *max_attitude_error = 0.0;
   for (int i = 0; i < n; ++i) {
-    const ImuSample &a = sample(i - 1), &b = sample(i), &c = sample(i + 1), &d = sample(i + 2);
-    const Eigen::Vector3d w_mid =
-        (-a.gyro_rad_s + 9.0 * b.gyro_rad_s + 9.0 * c.gyro_rad_s - d.gyro_rad_s) / 16.0;
-    const Eigen::Vector3d f_mid =
-        (-a.accel_m_s2 + 9.0 * b.accel_m_s2 + 9.0 * c.accel_m_s2 - d.accel_m_s2) / 16.0;
-    const NavRate k1 = Rate(x, b.gyro_rad_s, b.accel_m_s2, g);
-    const NavRate k2 = Rate(Step(x, k1, h / 2), w_mid, f_mid, g);
-    const NavRate k3 = Rate(Step(x, k2, h / 2), w_mid, f_mid, g);
-    const NavRate k4 = Rate(Step(x, k3, h), c.gyro_rad_s, c.accel_m_s2, g);
-    x.q += h / 6 * (k1.dq + 2 * k2.dq + 2 * k3.dq + k4.dq);
-    x.q.normalize();
-    x.v += h / 6 * (k1.dv + 2 * k2.dv + 2 * k3.dv + k4.dv);
-    x.p += h / 6 * (k1.dp + 2 * k2.dp + 2 * k3.dp + k4.dp);
-    const TrajectoryState truth = tr.Evaluate(c.t_ns);
-    max_error = std::max(max_error, (x.p - truth.world_from_body.translation).norm());
-    *max_attitude_error = std::max(
-        *max_attitude_error, AngularDistance(ToQuat(x.q), truth.world_from_body.rotation));
+    const TrajectoryState truth = tr.Evaluate(samples[static_cast<std::size_t>(i + 2)].t_ns);
+    const test::StrapdownState& x = states[static_cast<std::size_t>(i)];
+    max_error = std::max(max_error, (x.p_world - truth.world_from_body.translation).norm());
+    *max_attitude_error = std::max(*max_attitude_error,
+                                   AngularDistance(x.world_from_body, truth.world_from_body.rotation));
   }
   return max_error;
 }

@@ -1,0 +1,14 @@
+# CI variant of winter_noon on the small ci scene (30 s of driving).
+scene: ../scenes/ci.yaml
+configs_dir: ..
+duration_s: 30
+seed: 1
+camera: {width: 640, height: 480, hfov_deg: 90.0, k1: -0.05, rate_hz: 20.0,
+         mount: {translation_m: [1.2, 0.0, 1.5], pitch_down_deg: 5.0}}
+light: {month: 1, day: 15, local_time_h: 12.0, utc_offset_h: -5.0, weather: partly_cloudy, cloud_cover: 0.4}
+exposure: {vignetting: 0.3}
+variants: [winter, parked_A, traffic_2]
+trajectory: {speed_factor: 0.8, vibration: {enabled: true}}
+imu: {profile: gx4, rate_hz: 100.0, seed: 1}
+gps: {profile: dgps, rate_hz: 10.0, lever_arm_m: [0.0, 0.0, 1.8], seed: 1}
+segmentation: {preset: segnet, seed: 1}

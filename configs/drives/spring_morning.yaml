@@ -1,0 +1,14 @@
+# Test drive: spring, sunny morning, foliage, parked-car set B, other traffic (EDT).
+scene: ../scenes/town.yaml
+configs_dir: ..
+duration_s: 180
+seed: 1
+camera: {width: 640, height: 480, hfov_deg: 90.0, k1: -0.05, rate_hz: 20.0,
+         mount: {translation_m: [1.2, 0.0, 1.5], pitch_down_deg: 5.0}}
+light: {month: 4, day: 20, local_time_h: 9.0, utc_offset_h: -4.0, weather: clear, cloud_cover: 0.0}
+exposure: {vignetting: 0.3}
+variants: [spring, parked_B, traffic_2]
+trajectory: {speed_factor: 0.8, vibration: {enabled: true}}
+imu: {profile: gx4, rate_hz: 100.0, seed: 1}
+gps: {profile: dgps, rate_hz: 10.0, lever_arm_m: [0.0, 0.0, 1.8], seed: 1}
+segmentation: {preset: segnet, seed: 1}

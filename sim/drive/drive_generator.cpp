@@ -1,0 +1,310 @@
+#include "sim/drive/drive_generator.h"
+
+#include <charconv>
+#include <cmath>
+#include <memory>
+#include <sstream>
+
+#include <oneapi/tbb/parallel_pipeline.h>
+
+#include "nav/core/errors.h"
+#include "nav/core/file_io.h"
+#include "nav/core/sha256.h"
+#include "nav/core/trajectory.h"
+#include "scenes/generator.h"
+#include "scenes/scene_options.h"
+#include "sim/drive/camera_sensor.h"
+#include "sim/drive/drive_folder.h"
+#include "sim/render/frame_io.h"
+#include "sim/render/renderer.h"
+#include "sim/scene/loader.h"
+#include "sim/segmentation/segmentation_noise.h"
+#include "sim/sensors/euroc_format.h"
+#include "sim/trajectory/trajectory.h"
+
+namespace semnav::sim {
+namespace {
+
+namespace fs = std::filesystem;
+
+bool IsSceneConfig(const fs::path& path) {
+  const std::string ext = path.extension().string();
+  return ext == ".yaml" || ext == ".yml";
+}
+
+// Loads the scene named by the drive config: a scene config is generated in memory (the
+// generator is a pure function of it), a .glb/.gltf is read and loaded.
+void LoadDriveScene(DriveSetup& setup, const fs::path& scene_path) {
+  setup.scene_source = scene_path.lexically_normal().string();
+  std::string name = scene_path.filename().string();
+  std::vector<std::uint8_t> bytes;
+  SceneFileKind kind = SceneFileKind::kGlb;
+  if (IsSceneConfig(scene_path)) {
+    const auto scene_options = LoadOptions<scenes::SceneOptions>(scene_path);
+    bytes = scenes::GenerateScene(scene_options).glb;
+  } else {
+    const std::string text = ReadFileCapped(scene_path, SceneLoadOptions{}.max_file_bytes);
+    bytes.assign(text.begin(), text.end());
+    kind = text.starts_with("glTF") ? SceneFileKind::kGlb : SceneFileKind::kGltf;
+  }
+  setup.scene_sha256 =
+      Sha256Hex(std::string_view(reinterpret_cast<const char*>(bytes.data()), bytes.size()));
+  setup.scene = LoadSceneFromMemory(bytes, kind, scene_path.parent_path(), name);
+}
+
+const Route& FindRoute(const Scene& scene, const std::string& name) {
+  if (scene.routes.empty()) throw InputError(scene.source + ": the scene has no route to drive");
+  if (name.empty()) return scene.routes.front();
+  std::string names;
+  for (const Route& r : scene.routes) {
+    if (r.name == name) return r;
+    names += (names.empty() ? "" : ", ") + r.name;
+  }
+  throw InputError("route: '" + name + "' is not a route of " + scene.source + " (routes: " +
+                   names + ")");
+}
+
+GeoReference DriveGeoReference(const DriveSetup& setup) {
+  if (setup.scene.geo_reference) return *setup.scene.geo_reference;
+  return GeoReference{setup.options.light.fallback_lat_deg, setup.options.light.fallback_lon_deg,
+                      0.0};
+}
+
+std::string ExposureText(const ExposureState& e) {
+  return std::string(e.initialised ? "1 " : "0 ") + FormatDouble(e.log2_exposure);
+}
+
+ExposureState ParseExposure(const std::string& text, const std::string& key) {
+  ExposureState e;
+  if (text.size() < 3 || (text[0] != '0' && text[0] != '1') || text[1] != ' ') {
+    throw InputError("progress.log: checkpoint " + key + ": malformed '" + text + "'");
+  }
+  e.initialised = text[0] == '1';
+  const char* end = text.data() + text.size();
+  const auto r = std::from_chars(text.data() + 2, end, e.log2_exposure);
+  if (r.ec != std::errc() || r.ptr != end || !std::isfinite(e.log2_exposure)) {
+    throw InputError("progress.log: checkpoint " + key + ": malformed '" + text + "'");
+  }
+  return e;
+}
+
+std::string GpsSensorYaml(const GpsNoiseOptions& noise, const GpsOptions& options) {
+  std::ostringstream out;
+  out << "sensor_type: gnss\n"
+      << "comment: " << (noise.description.empty() ? options.profile : noise.description) << "\n"
+      << "profile: " << options.profile << "\n"
+      << "rate_hz: " << FormatDouble(options.rate_hz) << "\n"
+      << "lever_arm_m: [" << FormatDouble(options.lever_arm_m.x()) << ", "
+      << FormatDouble(options.lever_arm_m.y()) << ", " << FormatDouble(options.lever_arm_m.z())
+      << "]\n";
+  return out.str();
+}
+
+// One frame on its way through the pipeline.
+struct FrameWork {
+  std::int64_t k = 0;
+  std::int64_t t_ns = 0;
+  bool kept = false;  // verified from an earlier run: nothing to render or write
+  RenderedFrame frame;
+  ExposureState exposure_after;
+  std::vector<std::pair<std::string, std::string>> files;  // relative path, bytes
+};
+
+struct FramePaths {
+  std::string image, labels, depth, instance, seg;
+};
+
+FramePaths PathsOf(std::int64_t t_ns) {
+  const std::string stem = std::to_string(t_ns);
+  return {"mav0/cam0/data/" + stem + ".png", "mav0/labels0/data/" + stem + ".png",
+          "mav0/depth0/data/" + stem + ".exr", "mav0/instance0/data/" + stem + ".png",
+          "mav0/seg0/data/" + stem + ".png"};
+}
+
+std::vector<std::string> ExpectedFiles(const DriveOutputOptions& output, const FramePaths& p) {
+  std::vector<std::string> files = {p.image, p.labels};
+  if (output.depth) files.push_back(p.depth);
+  if (output.instances) files.push_back(p.instance);
+  if (output.export_labels) files.push_back(p.seg);
+  return files;
+}
+
+}  // namespace
+
+DriveSetup PrepareDrive(const fs::path& config_path, const std::vector<ConfigOverride>& overrides) {
+  DriveSetup setup;
+  setup.config_path = config_path;
+  setup.options = LoadOptions<DriveOptions>(config_path, overrides);
+  setup.options.Validate();
+  const DriveOptions& o = setup.options;
+  const fs::path folder = config_path.parent_path();
+  const fs::path configs_dir = folder / o.configs_dir;
+  LoadDriveScene(setup, folder / o.scene);
+  setup.imu_noise = LoadImuProfile(configs_dir / "sensors", o.imu.profile);
+  setup.gps_noise = LoadGpsProfile(configs_dir / "sensors", o.gps.profile);
+  setup.segmentation = LoadSegmentationNoisePreset(o.segmentation.preset, configs_dir);
+  if (o.segmentation.label_error_rate >= 0.0) {
+    setup.segmentation.label_error_rate = o.segmentation.label_error_rate;
+  }
+  setup.segmentation.Validate();
+  for (const std::string& v : o.variants) {
+    bool known = false;
+    for (const Variant& sv : setup.scene.variants) known = known || sv.name == v;
+    if (!known) throw InputError("variants: '" + v + "' is not a variant of " + setup.scene.source);
+  }
+  (void)FindRoute(setup.scene, o.route);
+  return setup;
+}
+
+DriveResult GenerateDrive(const DriveSetup& setup, const fs::path& root, const DriveRunOptions& run) {
+  const DriveOptions& o = setup.options;
+  DriveFolderWriter writer(root, run.resume);
+  if (writer.state().complete) {
+    throw InputError(root.string() + ": the drive is already complete (manifest.json exists)");
+  }
+  const GeoReference geo = DriveGeoReference(setup);
+  const Trajectory trajectory = Trajectory::FromRoute(FindRoute(setup.scene, o.route), o.trajectory);
+  const Rigid3d body_from_cam = o.camera.mount.BodyFromCam();
+  const RenderOptions render_options = o.Render();
+  Renderer renderer(setup.scene, render_options);
+  const std::int64_t duration_ns = std::llround(o.duration_s * 1e9);
+
+  DriveResult result;
+  result.frames = o.NumFrames();
+  result.embree_config = renderer.EmbreeConfig();
+
+  // Writes a small file unless an earlier run already wrote it (and it verified).
+  auto write_once = [&writer](const std::string& path, const std::function<std::string()>& make) {
+    if (!writer.HasFile(path)) writer.WriteFile(path, make());
+  };
+
+  // Sensor streams and ground truth, from the analytic trajectory.
+  const ImuSimulator imu(trajectory, setup.imu_noise, o.imu, geo);
+  result.imu_samples = o.NumImuSamples();
+  const std::vector<ImuReading> readings = imu.Generate(0, result.imu_samples);
+  write_once("mav0/imu0/data.csv", [&] {
+    std::string text = EurocImuCsvHeader() + "\n";
+    for (const ImuReading& r : readings) text += EurocImuCsvLine(r.sample) + "\n";
+    return text;
+  });
+  write_once("mav0/imu0/sensor.yaml", [&] { return KalibrImuSensorYaml(setup.imu_noise, o.imu.rate_hz); });
+  std::vector<StampedState> truth;
+  truth.reserve(readings.size());
+  for (const ImuReading& r : readings) {
+    const TrajectoryState s = trajectory.Evaluate(r.sample.t_ns);
+    truth.push_back({s.t_ns, s.world_from_body, s.v_world_m_s, r.gyro_bias, r.accel_bias});
+    if (truth.size() > 1) {
+      result.trajectory_length_m += (truth.back().world_from_body.translation -
+                                     truth[truth.size() - 2].world_from_body.translation).norm();
+    }
+  }
+  write_once("mav0/state_groundtruth_estimate0/data.csv", [&] { return FormatEurocStates(truth); });
+  if (setup.gps_noise.enabled) {
+    const GpsSimulator gps(trajectory, setup.gps_noise, o.gps, geo);
+    const std::vector<GpsFix> fixes = gps.FixesUntil(duration_ns);
+    result.gps_fixes = static_cast<std::int64_t>(fixes.size());
+    write_once("mav0/gps0/data.csv", [&] {
+      std::string text = GpsCsvHeader() + "\n";
+      for (const GpsFix& f : fixes) text += GpsCsvLine(f) + "\n";
+      return text;
+    });
+    write_once("mav0/gps0/sensor.yaml", [&] { return GpsSensorYaml(setup.gps_noise, o.gps); });
+  }
+  write_once("mav0/cam0/sensor.yaml", [&] {
+    return FormatCameraSensorYaml({renderer.camera(), body_from_cam, o.camera.rate_hz});
+  });
+  write_once("config.yaml", [&] { return EffectiveConfigYaml(o); });
+
+  // Frames: render (serial, in order) -> encode (parallel) -> write (serial, in order).
+  const SegmentationNoise segmentation(setup.segmentation, o.segmentation.seed);
+  ExposureState exposure;
+  std::int64_t next = 0;
+  bool stopped = false;
+  auto render = [&](tbb::flow_control& fc) -> std::shared_ptr<FrameWork> {
+    if (next >= result.frames || (run.stop != nullptr && run.stop->load())) {
+      stopped = next < result.frames;
+      fc.stop();
+      return nullptr;
+    }
+    auto work = std::make_shared<FrameWork>();
+    work->k = next++;
+    work->t_ns = o.FrameTimeNs(work->k);
+    const std::string key = "exposure." + std::to_string(work->k);
+    bool have_all = true;
+    for (const std::string& f : ExpectedFiles(o.output, PathsOf(work->t_ns))) have_all = have_all && writer.HasFile(f);
+    const std::optional<std::string> checkpoint = writer.CheckpointValue(key);
+    if (have_all && checkpoint) {
+      work->kept = true;
+      exposure = ParseExposure(*checkpoint, key);
+    } else {
+      const Rigid3d world_from_cam = trajectory.Evaluate(work->t_ns).world_from_body * body_from_cam;
+      work->frame = renderer.Render(world_from_cam, o.start_time_s + 1e-9 * static_cast<double>(work->t_ns),
+                                    static_cast<std::uint64_t>(work->k), exposure);
+    }
+    work->exposure_after = exposure;
+    return work;
+  };
+  auto encode = [&](std::shared_ptr<FrameWork> work) -> std::shared_ptr<FrameWork> {
+    if (work->kept) return work;
+    const RenderedFrame& f = work->frame;
+    const FramePaths p = PathsOf(work->t_ns);
+    const int w = f.image.width, h = f.image.height;
+    work->files.emplace_back(p.image, EncodePng8(w, h, 1, f.image.data.data()));
+    work->files.emplace_back(p.labels, EncodePng8(w, h, 1, f.labels.data.data()));
+    if (o.output.depth) work->files.emplace_back(p.depth, EncodeExrDepth(f.depth_m));
+    if (o.output.instances) work->files.emplace_back(p.instance, EncodePng16(f.instance));
+    if (o.output.export_labels) {
+      const Image8 predicted = segmentation.Apply(f.labels, f.instance, work->k);
+      work->files.emplace_back(p.seg, EncodePng8(w, h, 1, predicted.data.data()));
+    }
+    work->frame = RenderedFrame{};  // release the pixels before the write stage
+    return work;
+  };
+  auto write = [&](std::shared_ptr<FrameWork> work) {
+    if (work->kept) {
+      ++result.frames_kept;
+    } else {
+      for (const auto& [path, bytes] : work->files) writer.WriteFile(path, bytes);
+      writer.Checkpoint("exposure." + std::to_string(work->k), ExposureText(work->exposure_after));
+      ++result.frames_rendered;
+    }
+    if (run.on_frame) run.on_frame(work->k + 1, result.frames);
+  };
+  tbb::parallel_pipeline(
+      kPipelineTokens,
+      tbb::make_filter<void, std::shared_ptr<FrameWork>>(tbb::filter_mode::serial_in_order, render) &
+          tbb::make_filter<std::shared_ptr<FrameWork>, std::shared_ptr<FrameWork>>(
+              tbb::filter_mode::parallel, encode) &
+          tbb::make_filter<std::shared_ptr<FrameWork>, void>(tbb::filter_mode::serial_in_order, write));
+  if (stopped) return result;
+
+  std::string index = "#timestamp [ns],filename\n";
+  for (std::int64_t k = 0; k < result.frames; ++k) {
+    const std::string stem = std::to_string(o.FrameTimeNs(k));
+    index += stem + "," + stem + ".png\n";
+  }
+  writer.WriteFile("mav0/cam0/data.csv", index);
+
+  nlohmann::json manifest;
+  manifest["format"] = "semnav-drive/1";
+  manifest["config"] = setup.config_path.filename().string();
+  manifest["scene"] = {{"source", setup.scene_source}, {"sha256", setup.scene_sha256},
+                       {"geo_reference", {{"lat_deg", geo.lat_deg}, {"lon_deg", geo.lon_deg}, {"h_m", geo.h_m}}}};
+  manifest["seeds"] = {{"render", o.seed}, {"imu", o.imu.seed}, {"gps", o.gps.seed},
+                       {"segmentation", o.segmentation.seed}};
+  manifest["segmentation"] = {{"preset", o.segmentation.preset},
+                              {"label_error_rate", setup.segmentation.label_error_rate},
+                              {"seed", o.segmentation.seed}};
+  manifest["frames"] = result.frames;
+  manifest["imu_samples"] = result.imu_samples;
+  manifest["gps_fixes"] = result.gps_fixes;
+  manifest["duration_s"] = o.duration_s;
+  manifest["trajectory_length_m"] = result.trajectory_length_m;
+  manifest["embree"] = result.embree_config;
+  manifest["versions"] = run.versions;
+  writer.Finish(manifest);
+  result.complete = true;
+  return result;
+}
+
+}  // namespace semnav::sim

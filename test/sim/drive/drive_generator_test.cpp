@@ -1,0 +1,165 @@
+#include "sim/drive/drive_generator.h"
+
+#include <catch2/catch.hpp>
+
+#include <oneapi/tbb/global_control.h>
+
+#include "nav/core/errors.h"
+#include "nav/core/file_io.h"
+#include "sim/drive/drive_reader.h"
+#include "sim/sensors/imu.h"
+#include "test/support/process.h"
+#include "test/support/strapdown.h"
+
+namespace semnav::sim {
+namespace {
+
+using Catch::Matchers::Contains;
+
+std::filesystem::path DriveConfig(const std::string& name) {
+  return test::SourceDir() / "configs" / "drives" / (name + ".yaml");
+}
+
+std::vector<ConfigOverride> Overrides(const std::vector<std::string>& texts) {
+  std::vector<ConfigOverride> out;
+  for (const std::string& t : texts) out.push_back(ParseConfigOverride(t));
+  return out;
+}
+
+// The ci spring drive cut to 3 s of small frames with every optional output; prepared once
+// (the scene is generated from its config).
+const DriveSetup& SmallDrive() {
+  static const DriveSetup setup = PrepareDrive(
+      DriveConfig("ci_spring_morning"),
+      Overrides({"duration_s=3", "camera.width=96", "camera.height=72", "output.depth=true",
+                 "output.export_labels=true"}));
+  return setup;
+}
+
+nlohmann::json Manifest(const std::filesystem::path& root) {
+  return nlohmann::json::parse(ReadFileCapped(root / "manifest.json", 1 << 26));
+}
+
+DriveResult Generate(const DriveSetup& setup, const std::filesystem::path& root, int threads,
+                     DriveRunOptions run = {}) {
+  tbb::global_control limit(tbb::global_control::max_allowed_parallelism,
+                            static_cast<std::size_t>(threads));
+  return GenerateDrive(setup, root, run);
+}
+
+TEST_CASE("drive: a drive is byte-identical at 1 and 2 threads and reads back", "[drive]") {
+  const auto dir = test::TempDir("drive_threads");
+  const DriveResult one = Generate(SmallDrive(), dir / "t1", 1);
+  const DriveResult two = Generate(SmallDrive(), dir / "t2", 2);
+  REQUIRE(one.complete);
+  REQUIRE(two.complete);
+  CHECK(one.frames == 61);
+  CHECK(one.frames_rendered == 61);
+  CHECK(Manifest(dir / "t1") == Manifest(dir / "t2"));
+
+  const Drive drive = ReadDrive(dir / "t1", {.require_manifest = true, .verify_hashes = true});
+  REQUIRE(drive.frames.size() == 61);
+  CHECK(drive.frames[20].t_ns == 1'000'000'000);
+  CHECK(drive.imu.size() == 301);
+  CHECK(drive.gps.size() == 31);
+  CHECK(drive.truth.size() == 301);
+  CHECK(drive.camera.rate_hz == 20.0);
+  CHECK(drive.camera.camera.width == 96);
+  // Camera stamps coincide with IMU stamps.
+  CHECK(drive.imu[100].t_ns == drive.frames[20].t_ns);
+  const Image8 labels = ReadFrameLabels(drive, 30);
+  int sky = 0, road = 0;
+  for (std::uint8_t l : labels.data) {
+    sky += l == LabelIndex(SemanticClass::kSky);
+    road += l == LabelIndex(SemanticClass::kRoad);
+  }
+  CHECK(sky > 0);   // the camera sees the sky above the horizon ...
+  CHECK(road > 0);  // ... and the road ahead
+  const nlohmann::json m = Manifest(dir / "t1");
+  CHECK(m["files"].contains("mav0/seg0/data/1500000000.png"));
+  CHECK(m["files"].contains("mav0/depth0/data/1500000000.exr"));
+  CHECK(m["scene"]["sha256"].get<std::string>().size() == 64);
+  std::filesystem::remove_all(dir);
+}
+
+TEST_CASE("drive: a stopped run resumes to exactly the uninterrupted drive", "[drive]") {
+  const auto dir = test::TempDir("drive_resume");
+  REQUIRE(Generate(SmallDrive(), dir / "full", 2).complete);
+
+  std::atomic<bool> stop{false};
+  DriveRunOptions run;
+  run.stop = &stop;
+  run.on_frame = [&stop](std::int64_t done, std::int64_t) {
+    if (done == 25) stop.store(true);
+  };
+  const DriveResult first = Generate(SmallDrive(), dir / "cut", 2, run);
+  REQUIRE_FALSE(first.complete);
+  CHECK(first.frames_rendered >= 25);
+  CHECK(first.frames_rendered < 61);
+  CHECK_FALSE(std::filesystem::exists(dir / "cut" / "manifest.json"));
+  CHECK_THROWS_WITH(Generate(SmallDrive(), dir / "cut", 2), Contains("--resume"));
+
+  // A damaged frame of the first run is detected and rendered again.
+  WriteFileAtomic(dir / "cut" / "mav0/cam0/data/500000000.png", "not a png");
+  DriveRunOptions resume;
+  resume.resume = true;
+  const DriveResult second = Generate(SmallDrive(), dir / "cut", 1, resume);
+  REQUIRE(second.complete);
+  CHECK(second.frames_kept == first.frames_rendered - 1);
+  CHECK(Manifest(dir / "cut") == Manifest(dir / "full"));
+  CHECK_THROWS_WITH(Generate(SmallDrive(), dir / "cut", 1, resume), Contains("already complete"));
+  std::filesystem::remove_all(dir);
+}
+
+TEST_CASE("drive: integrating the ideal IMU of imu0/data.csv reproduces the truth", "[drive]") {
+  DriveSetup setup = SmallDrive();
+  setup.options.duration_s = 12.0;
+  setup.options.camera.intrinsics.width = 32;
+  setup.options.camera.intrinsics.height = 24;
+  setup.options.output = {};
+  setup.options.imu.profile = "ideal";
+  setup.imu_noise = LoadImuProfile(test::SourceDir() / "configs" / "sensors", "ideal");
+  const auto dir = test::TempDir("drive_imu");
+  REQUIRE(Generate(setup, dir / "d", 2).complete);
+  const Drive drive = ReadDrive(dir / "d");
+  REQUIRE(drive.imu.size() == 1201);
+  REQUIRE(drive.truth.size() == drive.imu.size());
+  const ImuSimulator reference(Trajectory::FromRoute(setup.scene.routes[0], setup.options.trajectory),
+                               setup.imu_noise, setup.options.imu, *setup.scene.geo_reference);
+  for (const std::size_t k0 : {std::size_t{1}, std::size_t{100}, std::size_t{198}}) {
+    const StampedState& s0 = drive.truth[k0];
+    const auto states = test::IntegrateStrapdown(
+        drive.imu, k0, 1000, 0.01, reference.gravity_world(),
+        {s0.world_from_body.rotation, s0.v_world_m_s, s0.world_from_body.translation});
+    double worst = 0.0;
+    for (std::size_t i = 0; i < states.size(); ++i) {
+      worst = std::max(worst, (states[i].p_world - drive.truth[k0 + 1 + i].world_from_body.translation).norm());
+    }
+    INFO("window from sample " << k0);
+    CHECK(worst < 0.02);
+  }
+  std::filesystem::remove_all(dir);
+}
+
+TEST_CASE("drive: bad configs and folders are InputErrors naming the problem", "[drive]") {
+  const auto config = DriveConfig("ci_winter_noon");
+  CHECK_THROWS_WITH(PrepareDrive(config, Overrides({"camera.rate_hz=30"})),
+                    Contains("must divide imu.rate_hz"));
+  CHECK_THROWS_WITH(PrepareDrive(config, Overrides({"camera.widht=3"})), Contains("widht"));
+  CHECK_THROWS_WITH(PrepareDrive(config, Overrides({"duration_s=.nan"})), Contains("duration_s"));
+  CHECK_THROWS_WITH(PrepareDrive(config, Overrides({"imu.profile=nonesuch"})), Contains("nonesuch"));
+  CHECK_THROWS_WITH(PrepareDrive(config, Overrides({"route=nowhere"})), Contains("nowhere"));
+  CHECK_THROWS_WITH(PrepareDrive(config, Overrides({"variants=[summer, parked_Z]"})),
+                    Contains("parked_Z"));
+  CHECK_THROWS_WITH(PrepareDrive(config, Overrides({"scene=missing.glb"})), Contains("missing.glb"));
+  CHECK_THROWS_AS(PrepareDrive(test::SourceDir() / "configs" / "drives" / "missing.yaml", {}), InputError);
+
+  const auto dir = test::TempDir("drive_bad");
+  WriteFileAtomic(dir / "other.txt", "someone's file");
+  CHECK_THROWS_WITH(Generate(SmallDrive(), dir, 1), Contains("not empty"));
+  CHECK(ReadFileCapped(dir / "other.txt", 100) == "someone's file");
+  std::filesystem::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace semnav::sim
