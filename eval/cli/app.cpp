@@ -69,6 +69,9 @@ int Run(int argc, char** argv) {
   RegisterSceneMakeCommand(app, context);
   RegisterSceneInfoCommand(app, context);
   RegisterMapInfoCommand(app, context);
+  for (CLI::App* eval : app.get_subcommands([](CLI::App* s) { return s->get_name() == "eval"; })) {
+    RegisterEvalSegCommand(*eval, context);
+  }
 
   std::unique_ptr<tbb::global_control> thread_limit;
   app.parse_complete_callback([&] {

@@ -57,6 +57,8 @@ CLI::App* AddCommand(CLI::App& parent, const std::string& name, const std::strin
 void RegisterStubCommands(CLI::App& app, Context& context);
 void RegisterDoctorCommand(CLI::App& app, Context& context);
 void RegisterExportCommand(CLI::App& app, Context& context);
+/// `eval seg` (eval_seg_command.cpp), added to the `eval` command.
+void RegisterEvalSegCommand(CLI::App& eval, Context& context);
 /// `drive` (drive_command.cpp).
 void RegisterDriveCommand(CLI::App& app, Context& context);
 /// `render` (render_command.cpp) and `bench` (bench_command.cpp).

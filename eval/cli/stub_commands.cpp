@@ -61,14 +61,13 @@ void RegisterStubCommands(CLI::App& app, Context& context) {
   nav->add_option("--noise", a->noise, "Segmentation noise config");
   nav->add_option("--seed", a->seed, "Noise seed");
 
-  CLI::App* eval = Stub(app, "eval", "eval", "Evaluate a run against ground truth", context);
+  // `eval seg` is real (eval_seg_command.cpp): the stub runs only for `eval` itself.
+  CLI::App* eval = AddCommand(app, "eval", "Evaluate a run against ground truth [not implemented yet]");
+  eval->callback([eval, &context] {
+    if (eval->get_subcommands().empty()) NotImplemented("eval", context);
+  });
   eval->add_option("run", a->input, "Run folder");
   eval->add_flag("--json", a->json, "Print one JSON object");
-  CLI::App* seg = Stub(*eval, "seg", "eval seg", "Segmentation-noise metrics of a drive", context);
-  seg->add_option("drive", a->input, "Drive folder")->required();
-  seg->add_option("--noise", a->noise, "Segmentation noise config");
-  seg->add_option("--seed", a->seed, "Noise seed");
-  seg->add_flag("--json", a->json, "Print one JSON object");
   CLI::App* resection = Stub(*eval, "resection", "eval resection", "Camera resection against a map", context);
   resection->add_option("drive", a->input, "Drive folder")->required();
   resection->add_option("--map", a->map, "Landmark map")->required();

@@ -214,6 +214,7 @@ DriveResult GenerateDrive(const DriveSetup& setup, const fs::path& root, const D
     return FormatCameraSensorYaml({renderer.camera(), body_from_cam, o.camera.rate_hz});
   });
   write_once("config.yaml", [&] { return EffectiveConfigYaml(o); });
+  write_once("segmentation.yaml", [&] { return EffectiveConfigYaml(setup.segmentation); });
 
   // Frames: render (serial, in order) -> encode (parallel) -> write (serial, in order).
   const SegmentationNoise segmentation(setup.segmentation, o.segmentation.seed);

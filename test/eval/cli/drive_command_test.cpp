@@ -12,6 +12,8 @@
 #include <sstream>
 #include <thread>
 
+#include <nlohmann/json.hpp>
+
 #include "nav/core/random.h"
 #include "test/support/process.h"
 
@@ -127,6 +129,31 @@ TEST_CASE("semnav drive: bad input is one line and exit 2", "[cli][drive]") {
   CHECK(std::count(r.err.begin(), r.err.end(), '\n') == 1);
   const ProcessResult missing = RunCommand(SemnavExe() + " drive /nonexistent.yaml -o " + (dir / "e").string());
   CHECK(missing.exit_code == 2);
+  std::filesystem::remove_all(dir);
+}
+
+TEST_CASE("semnav eval seg: the measured label-error rate is the configured one", "[cli][seg]") {
+  const auto dir = TempDir("eval_seg");
+  REQUIRE(RunCommand(DriveCommand(dir / "d", " --export-labels --set segmentation.label_error_rate=0.2"))
+              .exit_code == 0);
+  for (const double rate : {0.05, 0.4}) {
+    const ProcessResult r = RunCommand(SemnavExe() + " eval seg " + (dir / "d").string() +
+                                       " --configs " + (SourceDir() / "configs").string() +
+                                       " --noise segnet --label-error-rate " + std::to_string(rate) +
+                                       " --json");
+    REQUIRE(r.exit_code == 0);
+    const auto j = nlohmann::json::parse(r.out);
+    CHECK(std::abs(j["error_rate"].get<double>() - rate) < 0.01);
+    CHECK(j["frames"] == 81);
+  }
+  // Without --noise: the drive's own model, the same one that wrote mav0/seg0.
+  const ProcessResult own = RunCommand(SemnavExe() + " eval seg " + (dir / "d").string() + " --json");
+  REQUIRE(own.exit_code == 0);
+  CHECK(std::abs(nlohmann::json::parse(own.out)["error_rate"].get<double>() - 0.2) < 0.01);
+  CHECK(std::filesystem::exists(dir / "d" / "mav0/seg0/data/2000000000.png"));
+  const ProcessResult bad = RunCommand(SemnavExe() + " eval seg " + (dir / "d").string() +
+                                       " --label-error-rate 1.5");
+  CHECK(bad.exit_code == 2);
   std::filesystem::remove_all(dir);
 }
 
