@@ -1,6 +1,7 @@
 #include "nav/core/trajectory.h"
 
 #include <algorithm>
+#include <charconv>
 #include <cstdio>
 
 #include "nav/core/csv.h"
@@ -15,6 +16,14 @@ void Append(std::string& out, const char* format, double v) {
   char buffer[64];
   std::snprintf(buffer, sizeof buffer, format, v);
   out += buffer;
+}
+
+// ",<v>" in the shortest form that reads back to the same double (lossless ground truth).
+void AppendExact(std::string& out, double v) {
+  char buffer[32];
+  const auto r = std::to_chars(buffer, buffer + sizeof buffer, v);
+  out += ',';
+  out.append(buffer, r.ptr);
 }
 
 Eigen::Quaterniond CheckedQuaternion(const CsvRow& row, std::size_t first_column, double w,
@@ -75,11 +84,12 @@ std::string FormatEurocStates(const std::vector<StampedState>& states) {
   for (const StampedState& s : states) {
     out += std::to_string(s.t_ns);
     const Eigen::Vector3d& t = s.world_from_body.translation;
-    const Eigen::Quaterniond& q = s.world_from_body.rotation;
-    for (double v : {t.x(), t.y(), t.z()}) Append(out, ",%.9f", v);
-    for (double v : {q.w(), q.x(), q.y(), q.z()}) Append(out, ",%.12f", v);
+    Eigen::Quaterniond q = s.world_from_body.rotation;
+    if (q.w() < 0.0) q.coeffs() = -q.coeffs();  // one of the two signs: w >= 0
+    for (double v : {t.x(), t.y(), t.z()}) AppendExact(out, v);
+    for (double v : {q.w(), q.x(), q.y(), q.z()}) AppendExact(out, v);
     for (const Eigen::Vector3d* vec : {&s.v_world_m_s, &s.gyro_bias_rad_s, &s.accel_bias_m_s2}) {
-      for (int i = 0; i < 3; ++i) Append(out, ",%.12g", (*vec)(i));
+      for (int i = 0; i < 3; ++i) AppendExact(out, (*vec)(i));
     }
     out += "\n";
   }

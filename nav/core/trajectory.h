@@ -42,6 +42,8 @@ using Trajectory = std::vector<StampedPose>;
 std::string FormatTum(const Trajectory& trajectory);
 Trajectory ParseTum(std::string_view text, std::string_view source);
 
+/// EuRoC ground-truth text (header + 17 columns per state), numbers in the shortest form that
+/// reads back to the same double, quaternions with w >= 0.
 std::string FormatEurocStates(const std::vector<StampedState>& states);
 std::vector<StampedState> ParseEurocStates(std::string_view text, std::string_view source);
 

@@ -84,28 +84,4 @@ std::string GpsCsvLine(const GpsFix& fix) {
   return line;
 }
 
-std::string EurocGroundTruthCsvHeader() {
-  return "#timestamp,p_RS_R_x [m],p_RS_R_y [m],p_RS_R_z [m],q_RS_w [],q_RS_x [],q_RS_y [],"
-         "q_RS_z [],v_RS_R_x [m s^-1],v_RS_R_y [m s^-1],v_RS_R_z [m s^-1],"
-         "b_w_RS_S_x [rad s^-1],b_w_RS_S_y [rad s^-1],b_w_RS_S_z [rad s^-1],"
-         "b_a_RS_S_x [m s^-2],b_a_RS_S_y [m s^-2],b_a_RS_S_z [m s^-2]";
-}
-
-std::string EurocGroundTruthCsvLine(const TrajectoryState& state,
-                                    const Eigen::Vector3d& gyro_bias_rad_s,
-                                    const Eigen::Vector3d& accel_bias_m_s2) {
-  Eigen::Quaterniond q = state.world_from_body.rotation.normalized();
-  if (q.w() < 0.0) q.coeffs() = -q.coeffs();
-  std::string line = std::to_string(state.t_ns);
-  Append(line, state.world_from_body.translation);
-  Append(line, q.w());
-  Append(line, q.x());
-  Append(line, q.y());
-  Append(line, q.z());
-  Append(line, state.v_world_m_s);
-  Append(line, gyro_bias_rad_s);
-  Append(line, accel_bias_m_s2);
-  return line;
-}
-
 }  // namespace semnav::sim

@@ -1,7 +1,7 @@
 #pragma once
 // Text formats of the drive folder's sensor files (ARCHITECTURE.md s5, EuRoC/ASL layout):
-// imu0/data.csv, imu0/sensor.yaml (Kalibr noise keys), gps0/data.csv and
-// state_groundtruth_estimate0/data.csv. Numbers are written in the shortest form that reads
+// imu0/data.csv, imu0/sensor.yaml (Kalibr noise keys) and gps0/data.csv (the ground truth
+// is nav/core's FormatEurocStates). Numbers are written in the shortest form that reads
 // back to the same double (std::to_chars), so files are lossless and byte-stable.
 // Lines carry no trailing newline; headers start with '#'.
 
@@ -11,7 +11,6 @@
 
 #include "nav/core/measurements.h"
 #include "sim/sensors/imu.h"
-#include "sim/trajectory/trajectory.h"
 
 namespace semnav::sim {
 
@@ -35,13 +34,5 @@ std::string GpsCsvHeader();
 /// One gps0/data.csv line: t_ns, lat, lon, h, the 9 ENU covariance entries row-major, and
 /// the numeric fix type (GpsFixType: 0 none, 1 single, 2 dgps, 4 rtk float, 5 rtk fixed).
 std::string GpsCsvLine(const GpsFix& fix);
-
-/// EuRoC state_groundtruth_estimate0 header (17 columns).
-std::string EurocGroundTruthCsvHeader();
-/// One ground-truth line: t_ns, p xyz [m], q wxyz (world_from_body, w >= 0), v xyz [m/s],
-/// gyro bias xyz [rad/s], accel bias xyz [m/s^2].
-std::string EurocGroundTruthCsvLine(const TrajectoryState& state,
-                                    const Eigen::Vector3d& gyro_bias_rad_s,
-                                    const Eigen::Vector3d& accel_bias_m_s2);
 
 }  // namespace semnav::sim

@@ -34,8 +34,11 @@ TEST_CASE("Trajectory: TUM and EuRoC text round-trip poses and states", "[trajec
   for (std::size_t i = 0; i < states.size(); ++i) {
     REQUIRE(back[i].t_ns == states[i].t_ns);
     REQUIRE_THAT(back[i].world_from_body, PoseNear(states[i].world_from_body, 1e-11, 1e-9));
-    REQUIRE((back[i].v_world_m_s - states[i].v_world_m_s).norm() < 1e-10);
-    REQUIRE((back[i].accel_bias_m_s2 - states[i].accel_bias_m_s2).norm() < 1e-12);
+    // Lossless: every number reads back to the same double.
+    REQUIRE(back[i].world_from_body.translation == states[i].world_from_body.translation);
+    REQUIRE(back[i].v_world_m_s == states[i].v_world_m_s);
+    REQUIRE(back[i].gyro_bias_rad_s == states[i].gyro_bias_rad_s);
+    REQUIRE(back[i].accel_bias_m_s2 == states[i].accel_bias_m_s2);
   }
   const Trajectory poses = PosesOf(states);
   const Trajectory tum = ParseTum(FormatTum(poses), "t.tum");

@@ -79,24 +79,5 @@ TEST_CASE("EuRoC formats: GPS lines carry 9 covariance values and the fix type",
   CHECK(cells[13] == "5");
 }
 
-TEST_CASE("EuRoC formats: ground truth has 17 columns with w first and w >= 0", "[format]") {
-  TrajectoryState s;
-  s.t_ns = 123;
-  s.world_from_body.rotation = Eigen::Quaterniond(-0.5, 0.5, -0.5, 0.5);
-  s.world_from_body.translation = Eigen::Vector3d(1, 2, 3);
-  s.v_world_m_s = Eigen::Vector3d(4, 5, 6);
-  const std::vector<std::string> header = Split(EurocGroundTruthCsvHeader());
-  const std::vector<std::string> cells =
-      Split(EurocGroundTruthCsvLine(s, Eigen::Vector3d(7, 8, 9), Eigen::Vector3d(10, 11, 12)));
-  REQUIRE(header.size() == 17u);
-  REQUIRE(cells.size() == 17u);
-  CHECK(header[4] == "q_RS_w []");
-  CHECK(cells[0] == "123");
-  CHECK(cells[4] == "0.5");
-  CHECK(cells[5] == "-0.5");
-  CHECK(cells[8] == "4");
-  CHECK(cells[16] == "12");
-}
-
 }  // namespace
 }  // namespace semnav::sim
