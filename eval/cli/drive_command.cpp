@@ -39,6 +39,7 @@ void RunDrive(const DriveArgs& args, Context& context) {
   std::vector<ConfigOverride> overrides = context.Overrides();
   if (args.export_labels) overrides.push_back(ParseConfigOverride("output.export_labels=true"));
   const auto t0 = std::chrono::steady_clock::now();
+  const double cpu0 = ProcessCpuSeconds();
   const sim::DriveSetup setup = sim::PrepareDrive(args.config, overrides);
 
   Progress progress("frames", setup.options.NumFrames(), context.global.quiet || args.json);
@@ -70,6 +71,9 @@ void RunDrive(const DriveArgs& args, Context& context) {
   }
   progress.Finish();
   const double fps = seconds > 0 ? static_cast<double>(result.frames_rendered) / seconds : 0.0;
+  const double cpu_s = ProcessCpuSeconds() - cpu0;
+  const double cpu_ms_per_frame =
+      result.frames_rendered > 0 ? 1e3 * cpu_s / static_cast<double>(result.frames_rendered) : 0.0;
   if (args.json) {
     nlohmann::json j;
     j["output"] = args.output;
@@ -81,13 +85,16 @@ void RunDrive(const DriveArgs& args, Context& context) {
     j["trajectory_length_m"] = result.trajectory_length_m;
     j["seconds"] = seconds;
     j["frames_per_s"] = fps;
+    j["cpu_s"] = cpu_s;
+    j["cpu_ms_per_frame"] = cpu_ms_per_frame;
     std::cout << j.dump() << "\n";
   } else if (!context.global.quiet) {
     std::cout << "wrote " << args.output << ": " << result.frames << " frames (" << result.frames_rendered
               << " rendered, " << result.frames_kept << " kept), " << result.imu_samples
               << " IMU samples, " << result.gps_fixes << " GPS fixes, "
               << static_cast<int>(result.trajectory_length_m) << " m driven, " << seconds << " s ("
-              << fps << " frames/s incl. setup, encoding and writing)\n";
+              << fps << " frames/s incl. setup, encoding and writing; " << cpu_ms_per_frame
+              << " ms CPU per frame)\n";
   }
 }
 

@@ -1,10 +1,17 @@
 #include "eval/cli/progress.h"
 
+#include <time.h>
 #include <unistd.h>
 
 #include <cstdio>
 
 namespace semnav::cli {
+
+double ProcessCpuSeconds() {
+  timespec ts{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
 
 Progress::Progress(std::string what, std::int64_t total, bool quiet, double plain_interval_s)
     : what_(std::move(what)),

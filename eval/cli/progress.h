@@ -10,6 +10,10 @@
 
 namespace semnav::cli {
 
+/// CPU time of the whole process (all threads) [s]. On a shared machine wall time measures the
+/// load of others too; CPU time per item does not.
+double ProcessCpuSeconds();
+
 class Progress {
  public:
   /// `what` names the work ("frames"); `total` items expected (> 0).

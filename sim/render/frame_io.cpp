@@ -26,16 +26,20 @@ std::string EncodeWithProxy(const std::string& name_for_format, OIIO::ImageSpec 
 
 }  // namespace
 
+// zlib level 1: noisy grey frames compress ~4% worse than at level 6 for several times less
+// encoding CPU (encoding was a third of a drive's CPU time at level 6).
+constexpr int kPngCompressionLevel = 1;
+
 std::string EncodePng8(int width, int height, int channels, const std::uint8_t* pixels) {
   OIIO::ImageSpec spec(width, height, channels, OIIO::TypeDesc::UINT8);
-  spec.attribute("png:compressionLevel", 6);
+  spec.attribute("png:compressionLevel", kPngCompressionLevel);
   spec.attribute("oiio:ColorSpace", "Linear");  // label and instance values are not colours
   return EncodeWithProxy("frame.png", spec, pixels);
 }
 
 std::string EncodePng16(const Image16& image) {
   OIIO::ImageSpec spec(image.width, image.height, 1, OIIO::TypeDesc::UINT16);
-  spec.attribute("png:compressionLevel", 6);
+  spec.attribute("png:compressionLevel", kPngCompressionLevel);
   spec.attribute("oiio:ColorSpace", "Linear");
   return EncodeWithProxy("frame.png", spec, image.data.data());
 }
