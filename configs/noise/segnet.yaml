@@ -18,21 +18,29 @@ class_recall:
   Vehicle: 0.8966
   Pedestrian: 0.9852
   Bike: 0.8623
-# Where the errors of each class go (relative weights per row, normalised; plausible
-# street-scene confusions, to be replaced by a validation confusion matrix when one exists).
+# Where the errors of each class go (relative weights per row, normalised). Calibrated by
+# scripts/calibrate_segmentation.py on the town drives winter_morning, spring_morning and
+# winter_noon (--stride 20): the support of each row is a plausible street-scene confusion
+# (Road <-> Pavement/RoadMarking, Building <-> Sky, Vehicle <-> Building/Road, thin classes ->
+# what is behind them; Sky and Building errors do not go to Tree, whose share varies ninefold
+# between winter and spring), weighted by prior * (pixel share of the target)^gamma, gamma = 0.575
+# chosen to bring the mean IoU of the three drives closest to the paper's 60.15: errors of the
+# large classes go mostly to other large classes, so the rare ones (Pedestrian, Bike,
+# SignSymbol, Fence, Pole) keep their IoU (docs/segmentation_noise.md "Presets"). To be
+# replaced by a validation confusion matrix when one exists.
 confusion:
-  Sky: {Building: 0.5, Tree: 0.35, Pole: 0.05, SignSymbol: 0.05, Fence: 0.05}
-  Building: {Sky: 0.2, Tree: 0.3, Pole: 0.1, Pavement: 0.1, Fence: 0.1, Vehicle: 0.1, SignSymbol: 0.1}
-  Pole: {Building: 0.4, Tree: 0.25, Sky: 0.15, SignSymbol: 0.1, Pavement: 0.1}
-  RoadMarking: {Road: 0.85, Pavement: 0.15}
-  Road: {Pavement: 0.6, RoadMarking: 0.25, Vehicle: 0.1, Building: 0.05}
-  Pavement: {Road: 0.7, Building: 0.1, Fence: 0.1, RoadMarking: 0.05, Pedestrian: 0.05}
-  Tree: {Building: 0.45, Sky: 0.25, Pole: 0.1, Fence: 0.1, Pavement: 0.1}
-  SignSymbol: {Building: 0.4, Pole: 0.3, Tree: 0.15, Sky: 0.15}
-  Fence: {Building: 0.4, Tree: 0.25, Pavement: 0.2, Pole: 0.1, Vehicle: 0.05}
-  Vehicle: {Building: 0.35, Road: 0.25, Pavement: 0.15, Fence: 0.1, Pedestrian: 0.1, Bike: 0.05}
-  Pedestrian: {Bike: 0.3, Building: 0.25, Pavement: 0.2, Pole: 0.15, Vehicle: 0.1}
-  Bike: {Pedestrian: 0.4, Vehicle: 0.2, Building: 0.2, Pavement: 0.1, Fence: 0.1}
+  Sky: {Building: 1.00}
+  Building: {Sky: 0.61, Vehicle: 0.19, Pavement: 0.11, Pole: 0.04, Fence: 0.03, SignSymbol: 0.01}
+  Pole: {Building: 0.65, Sky: 0.17, Tree: 0.14, Pavement: 0.04}
+  RoadMarking: {Road: 0.96, Pavement: 0.04}
+  Road: {Pavement: 0.51, RoadMarking: 0.19, Building: 0.16, Vehicle: 0.14}
+  Pavement: {Road: 0.89, Building: 0.10, RoadMarking: 0.01}
+  Tree: {Building: 0.66, Sky: 0.27, Pavement: 0.04, Pole: 0.02, Fence: 0.01}
+  SignSymbol: {Building: 0.68, Sky: 0.18, Tree: 0.09, Pole: 0.05}
+  Fence: {Building: 0.69, Tree: 0.15, Pavement: 0.10, Vehicle: 0.04, Pole: 0.02}
+  Vehicle: {Building: 0.48, Road: 0.45, Pavement: 0.06, Fence: 0.01}
+  Pedestrian: {Building: 0.68, Pavement: 0.15, Vehicle: 0.12, Pole: 0.04, Bike: 0.01}
+  Bike: {Building: 0.61, Vehicle: 0.28, Pavement: 0.08, Fence: 0.02, Pedestrian: 0.01}
 label_error_rate: -1
 weights: {instance: 0.4, bleed: 0.3, pixel: 0.0, blob: 0.3}
 blob_scale_px: 24

@@ -1,40 +1,49 @@
 # Low-rank SegNet of Murali et al. 2017, Table "accuracy comparison" (global accuracy 86.965,
 # class average 74.292, mean IoU 56.03). class_recall is the per-class accuracy of that
-# table. Pavement and RoadMarking are not listed; the class average over 12 classes implies
-# they sum to 126.02 points (12 * 74.292 - sum of the 10 listed); the split 76.02 / 50.00 is
-# our choice (docs/segmentation_noise.md "Presets").
+# table, except that Sky, Building, Road, Tree and Vehicle are 0.9 points lower (93.68 ->
+# 92.78, 79.90 -> 79.00, 95.00 -> 94.10, 92.96 -> 92.06, 81.01 -> 80.11): with the paper's
+# values the global accuracy of the town drives is 87.6 (winter) and 88.5 (spring, more Tree),
+# the latter outside the paper's ±1; with them 86.9 and 87.8. Pavement and RoadMarking are not
+# listed; the class average over 12 classes implies they sum to 126.02 points (12 * 74.292 -
+# sum of the 10 listed), plus the 4.5 points taken from the five classes above: 130.52, split
+# 78.27 / 52.25 (our choice; docs/segmentation_noise.md "Presets").
 name: segnet_lowrank
 class_recall:
-  Sky: 0.9368
-  Building: 0.7990
+  Sky: 0.9278
+  Building: 0.7900
   Pole: 0.4374
-  RoadMarking: 0.5000
-  Road: 0.9500
-  Pavement: 0.7602
-  Tree: 0.9296
+  RoadMarking: 0.5225
+  Road: 0.9410
+  Pavement: 0.7827
+  Tree: 0.9206
   SignSymbol: 0.6131
   Fence: 0.5619
-  Vehicle: 0.8101
+  Vehicle: 0.8011
   Pedestrian: 0.8722
   Bike: 0.7447
-# Where the errors of each class go (relative weights per row, normalised; plausible
-# street-scene confusions, to be replaced by a validation confusion matrix when one exists).
-# Compared with segnet, more of the errors of large classes land on thin and small classes
-# (poles, signs, fences, people), which brings the mean IoU of a CamVid-like class mix down
-# to the paper's 56 (docs/segmentation_noise.md "Presets").
+# Where the errors of each class go (relative weights per row, normalised). Calibrated by
+# scripts/calibrate_segmentation.py on the town drives winter_morning, spring_morning and
+# winter_noon (--stride 20): the support of each row is a plausible street-scene confusion
+# (Road <-> Pavement/RoadMarking, Building <-> Sky, Vehicle <-> Building/Road, thin classes ->
+# what is behind them; Sky and Building errors do not go to Tree, whose share varies ninefold
+# between winter and spring), weighted by prior * (pixel share of the target)^gamma, gamma = 0.825
+# chosen to bring the mean IoU of the three drives closest to the paper's 56.03: errors of the
+# large classes go mostly to other large classes, so the rare ones (Pedestrian, Bike,
+# SignSymbol, Fence, Pole) keep their IoU (docs/segmentation_noise.md "Presets"). To be
+# replaced by a validation confusion matrix when one exists.
 confusion:
-  Sky: {Building: 0.5, Tree: 0.35, Pole: 0.05, SignSymbol: 0.05, Fence: 0.05}
-  Building: {Sky: 0.1, Tree: 0.25, Pole: 0.15, Pavement: 0.05, Fence: 0.15, Vehicle: 0.1, SignSymbol: 0.1, Pedestrian: 0.05, Bike: 0.05}
-  Pole: {Building: 0.4, Tree: 0.25, Sky: 0.15, SignSymbol: 0.1, Pavement: 0.1}
-  RoadMarking: {Road: 0.85, Pavement: 0.15}
-  Road: {Pavement: 0.5, RoadMarking: 0.3, Vehicle: 0.1, Pedestrian: 0.05, Bike: 0.05}
-  Pavement: {Road: 0.7, Building: 0.1, Fence: 0.1, RoadMarking: 0.05, Pedestrian: 0.05}
-  Tree: {Building: 0.35, Sky: 0.2, Pole: 0.15, Fence: 0.15, SignSymbol: 0.1, Pavement: 0.05}
-  SignSymbol: {Building: 0.4, Pole: 0.3, Tree: 0.15, Sky: 0.15}
-  Fence: {Building: 0.4, Tree: 0.25, Pavement: 0.2, Pole: 0.1, Vehicle: 0.05}
-  Vehicle: {Building: 0.3, Road: 0.15, Pavement: 0.1, Fence: 0.15, Pedestrian: 0.15, Bike: 0.15}
-  Pedestrian: {Bike: 0.3, Building: 0.25, Pavement: 0.2, Pole: 0.15, Vehicle: 0.1}
-  Bike: {Pedestrian: 0.4, Vehicle: 0.2, Building: 0.2, Pavement: 0.1, Fence: 0.1}
+  Sky: {Building: 1.00}
+  Building: {Sky: 0.56, Vehicle: 0.29, Pavement: 0.07, Pole: 0.05, Fence: 0.03}
+  Pole: {Building: 0.71, Sky: 0.17, Tree: 0.09, Pavement: 0.03}
+  RoadMarking: {Road: 0.98, Pavement: 0.02}
+  Road: {Pavement: 0.51, RoadMarking: 0.27, Vehicle: 0.22}
+  Pavement: {Road: 0.91, Building: 0.09}
+  Tree: {Building: 0.72, Sky: 0.25, Pavement: 0.02, Pole: 0.01}
+  SignSymbol: {Building: 0.75, Sky: 0.17, Tree: 0.06, Pole: 0.02}
+  Fence: {Building: 0.81, Tree: 0.10, Pavement: 0.06, Vehicle: 0.03}
+  Vehicle: {Building: 0.56, Road: 0.41, Pavement: 0.03}
+  Pedestrian: {Building: 0.78, Pavement: 0.10, Vehicle: 0.10, Pole: 0.02}
+  Bike: {Building: 0.71, Vehicle: 0.23, Pavement: 0.05}
 label_error_rate: -1
 weights: {instance: 0.4, bleed: 0.3, pixel: 0.0, blob: 0.3}
 blob_scale_px: 24

@@ -34,8 +34,20 @@ TEST_CASE("Noise presets: segnet and segnet_lowrank carry the paper's per-class 
   CHECK(Recall(segnet, SemanticClass::kPedestrian) == Approx(0.9852));
   CHECK(Recall(segnet, SemanticClass::kBike) == Approx(0.8623));
   const SegmentationNoiseOptions low = LoadSegmentationNoisePreset("segnet_lowrank", Configs());
-  CHECK(Recall(low, SemanticClass::kBuilding) == Approx(0.7990));
-  CHECK(Recall(low, SemanticClass::kPole) == Approx(0.4374));
+  // The low-rank preset lowers five large classes by 0.9 points so that the global accuracy
+  // of every town drive is within the paper's ±1 (configs/noise/segnet_lowrank.yaml); every
+  // listed class stays within the ±1 point of the paper that issue #5 allows.
+  const std::pair<SemanticClass, double> paper_low[] = {
+      {SemanticClass::kSky, 0.9368},      {SemanticClass::kBuilding, 0.7990},
+      {SemanticClass::kPole, 0.4374},     {SemanticClass::kRoad, 0.9500},
+      {SemanticClass::kTree, 0.9296},     {SemanticClass::kVehicle, 0.8101},
+      {SemanticClass::kSignSymbol, 0.6131}, {SemanticClass::kFence, 0.5619},
+      {SemanticClass::kPedestrian, 0.8722}, {SemanticClass::kBike, 0.7447}};
+  for (const auto& [c, paper] : paper_low) {
+    INFO(Name(c));
+    CHECK(Recall(low, c) == Approx(paper).margin(0.0095));
+  }
+  CHECK(Recall(low, SemanticClass::kPole) == Approx(0.4374));  // unchanged classes exact
   CHECK(Recall(low, SemanticClass::kBike) == Approx(0.7447));
   // The class average over all 12 classes is the paper's (Pavement and RoadMarking chosen so).
   for (const auto& [options, average] : {std::pair{segnet, 0.72097}, std::pair{low, 0.74292}}) {

@@ -140,27 +140,36 @@ TEST_CASE("SegmentationNoise: the segnet presets meet their per-class recall tar
   }
 }
 
-TEST_CASE("ExpectedConfusion: the presets reproduce the paper's table on a CamVid-like mix",
+TEST_CASE("ExpectedConfusion: the presets reproduce the paper's table on the town mix",
           "[segmentation][preset]") {
-  // Approximate pixel frequencies of the CamVid classes (SegNet's class-balancing
-  // statistics), with Road Marking carved out of Road. Sky, Building, Pole, RoadMarking,
+  // Pixel shares of the classes in the default town drive (winter_morning, every 10th of its
+  // 3601 frames, `semnav eval seg --json`, key class_pixels), on which the presets are
+  // calibrated (docs/segmentation_noise.md "Presets"). Sky, Building, Pole, RoadMarking,
   // Road, Pavement, Tree, SignSymbol, Fence, Vehicle, Pedestrian, Bike.
-  const std::array<double, kNumSemanticClasses> camvid = {0.158, 0.233, 0.010, 0.012, 0.284, 0.068,
-                                                          0.108, 0.010, 0.013, 0.035, 0.006, 0.005};
+  const std::array<double, kNumSemanticClasses> town = {0.1522, 0.2870, 0.0049, 0.0220,
+                                                        0.4248, 0.0280, 0.0113, 0.0008,
+                                                        0.0034, 0.0655, 0.0001, 0.0001};
   struct Row {
     std::string preset;
     double global, class_average, mean_iou;  // the paper's table [-]
   };
+  double previous_mean_iou = 2.0;
   for (const Row& row : {Row{"segnet", 0.900207, 0.72097, 0.6015},
                          Row{"segnet_lowrank", 0.86965, 0.74292, 0.5603}}) {
-    const SegmentationMetrics m = ComputeMetrics(ExpectedConfusion(Preset(row.preset), camvid));
+    const SegmentationMetrics m = ComputeMetrics(ExpectedConfusion(Preset(row.preset), town));
     INFO(row.preset << ": global " << m.global_accuracy << " class average "
                     << m.class_average_accuracy << " mean IoU " << m.mean_iou);
     CHECK(m.class_average_accuracy == Approx(row.class_average).margin(1e-4));
-    CHECK(m.mean_iou == Approx(row.mean_iou).margin(0.01));
-    // The global accuracy depends on the class mix; the paper's SegNet row cannot be met
-    // together with its class average on this mix (docs/segmentation_noise.md "Presets").
-    CHECK(m.global_accuracy == Approx(row.global).margin(0.035));
+    // The global accuracy follows from the class mix and the recalls alone: the paper's within
+    // its ±1 point on the town mix.
+    CHECK(m.global_accuracy == Approx(row.global).margin(0.01));
+    // ExpectedConfusion draws every error from the rows, while a drive's bleed errors take
+    // the class across the edge and so also land on thin, rare classes; its mean IoU is
+    // therefore above the one measured on the drive (which `eval seg` matches to the paper,
+    // docs/segmentation_noise.md), and the low-rank model stays below SegNet.
+    CHECK(m.mean_iou >= row.mean_iou - 0.01);
+    CHECK(m.mean_iou < previous_mean_iou);
+    previous_mean_iou = m.mean_iou;
   }
 }
 
