@@ -2,7 +2,11 @@
 // first route (or an orbit when it has none; the built-in test street when no scene is
 // given). For each frame, the full renderer and a traversal-only pass over the same ray
 // packets run at the same pose and time; medians over frames are reported. Encoding (PNG +
-// EXR to memory) is timed separately and excluded from frames/s.
+// EXR to memory) is timed separately and excluded from frames/s. `--camera CAM.yaml` takes
+// the render config as `semnav render` does. `--orb` also runs OpenCV ORB at the paper's
+// settings on every measured frame (issue 4, "frames carry what a feature tracker needs") and
+// reports keypoints per frame and the fewest keypoints any frame has in a quadrant below the
+// horizon (the lower half of the image), outside the timed stages.
 // `bench tracking` and `bench estimator` are not implemented yet (exit 3).
 
 #include <algorithm>
@@ -10,14 +14,16 @@
 #include <cmath>
 #include <iomanip>
 #include <iostream>
+#include <optional>
 #include <thread>
-
-#include <time.h>
 
 #include <nlohmann/json.hpp>
 #include <oneapi/tbb/global_control.h>
+#include <opencv2/core.hpp>
+#include <opencv2/features2d.hpp>
 
 #include "eval/cli/app.h"
+#include "eval/cli/progress.h"
 #include "sim/render/frame_io.h"
 #include "sim/render/renderer.h"
 #include "sim/render/test_street.h"
@@ -28,18 +34,46 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-// CPU time of the whole process (all threads) [s]: on a shared machine, wall time measures
-// the load of others as well; CPU time per frame does not.
-double ProcessCpuSeconds() {
-  timespec ts{};
-  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
-  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
-}
-
 struct BenchArgs {
   std::string target, input, write_frames;
+  std::string camera;  // render config (render)
   int frames = 60;
   bool json = false;
+  bool orb = false;  // render: ORB keypoint statistics of the frames
+};
+
+// Keypoints ORB finds in one frame, in total and per image quadrant (0 upper left, 1 upper
+// right, 2 lower left, 3 lower right; lower = y > height / 2, right = x >= width / 2).
+struct OrbCounts {
+  int total = 0;
+  int quadrant[4] = {0, 0, 0, 0};
+};
+
+// OpenCV ORB at the paper's settings (Murali et al. 2017 use ORB-SLAM2's: 2000 features,
+// scale factor 1.2, 8 levels, FAST threshold 12), Harris score, 31 px patches.
+class OrbProbe {
+ public:
+  OrbProbe() : orb_(cv::ORB::create(2000, 1.2f, 8, 31, 0, 2, cv::ORB::HARRIS_SCORE, 31, 12)) {}
+
+  OrbCounts Count(const Image8& image) {
+    // OpenCV only reads the pixels; the Mat header does not own them.
+    const cv::Mat mat(image.height, image.width, CV_8UC1,
+                      const_cast<std::uint8_t*>(image.data.data()));
+    keypoints_.clear();
+    orb_->detect(mat, keypoints_);
+    OrbCounts c;
+    c.total = static_cast<int>(keypoints_.size());
+    for (const cv::KeyPoint& k : keypoints_) {
+      const int right = k.pt.x >= 0.5f * image.width ? 1 : 0;
+      const int lower = k.pt.y > 0.5f * image.height ? 1 : 0;
+      ++c.quadrant[2 * lower + right];
+    }
+    return c;
+  }
+
+ private:
+  cv::Ptr<cv::ORB> orb_;
+  std::vector<cv::KeyPoint> keypoints_;
 };
 
 double Median(std::vector<double> v) {
@@ -105,7 +139,8 @@ std::vector<std::pair<Rigid3d, double>> BenchPoses(const sim::Scene& scene, int 
 }
 
 void BenchRender(const BenchArgs& a, const Context& context) {
-  ConfigDocument doc = ConfigDocument::Empty("<bench render>");
+  ConfigDocument doc =
+      a.camera.empty() ? ConfigDocument::Empty("<bench render>") : ConfigDocument::FromFile(a.camera);
   doc.ApplyOverrides(context.Overrides());
   const auto options = ReadOptions<sim::RenderOptions>(doc);
   const sim::Scene scene = a.input.empty() ? sim::MakeTestStreet() : sim::LoadScene(a.input);
@@ -115,6 +150,10 @@ void BenchRender(const BenchArgs& a, const Context& context) {
   const auto poses = BenchPoses(scene, a.frames);
   const int warmup = std::min(2, a.frames);
   std::vector<double> frame_cpu_s, frame_s, mrays, trav_mrays, bvh, trav, shade, noise, encode;
+  std::vector<double> full_cpu_mrays, trace_cpu_mrays;  // rays per CPU second (all threads)
+  std::vector<OrbCounts> orb_counts;
+  std::optional<OrbProbe> orb;
+  if (a.orb) orb.emplace();
   sim::ExposureState exposure;
   for (int f = -warmup; f < a.frames; ++f) {
     const auto& [pose, t] = poses[f < 0 ? 0 : f];
@@ -131,15 +170,20 @@ void BenchRender(const BenchArgs& a, const Context& context) {
     bytes += sim::EncodeExrDepth(frame.depth_m).size();
     bytes += sim::EncodePng16(frame.instance).size();
     const double encode_s = std::chrono::duration<double>(Clock::now() - e0).count();
+    const double qc0 = ProcessCpuSeconds();
     const Clock::time_point q0 = Clock::now();
     const sim::TraversalResult tr = renderer.TraceOnly(pose, t);
     const double trace_s = std::chrono::duration<double>(Clock::now() - q0).count();
+    const double trace_cpu_s = ProcessCpuSeconds() - qc0;
     if (!a.write_frames.empty() && f >= 0) {
       sim::WriteFrame(std::filesystem::path(a.write_frames) / std::to_string(f), frame);
     }
     if (f < 0 || bytes == 0) continue;
+    if (orb) orb_counts.push_back(orb->Count(frame.image));
     frame_s.push_back(render_s);
     frame_cpu_s.push_back(render_cpu_s);
+    full_cpu_mrays.push_back(timings.rays / std::max(render_cpu_s, 1e-9) / 1e6);
+    trace_cpu_mrays.push_back(tr.rays / std::max(trace_cpu_s, 1e-9) / 1e6);
     mrays.push_back(timings.rays / render_s / 1e6);
     trav_mrays.push_back(tr.rays / trace_s / 1e6);
     bvh.push_back(timings.bvh_update_s * 1e3);
@@ -171,9 +215,32 @@ void BenchRender(const BenchArgs& a, const Context& context) {
   out["cpu_ms_per_frame"] = 1e3 * Median(frame_cpu_s);
   // Frames/s if the threads had their cores to themselves (CPU time / threads per frame).
   out["fps_unloaded_estimate"] = threads / std::max(Median(frame_cpu_s), 1e-12);
+  // The same ratio from CPU time (all threads): less sensitive to other load on the machine.
+  const double mc = Median(full_cpu_mrays), tmc = Median(trace_cpu_mrays);
+  out["ratio_cpu"] = tmc > 0.0 ? mc / tmc : 0.0;
+  out["mrays_per_cpu_s"] = mc;
+  out["traversal_mrays_per_cpu_s"] = tmc;
   out["stage_ms"] = {{"bvh_update", Median(bvh)}, {"traversal", Median(trav)},
                      {"shading", Median(shade)},  {"noise", Median(noise)},
                      {"encode", Median(encode)}};
+  double orb_mean = 0.0;
+  int orb_min_quadrant[4] = {0, 0, 0, 0};
+  if (!orb_counts.empty()) {
+    // Integer counts summed in frame order: exact, independent of threads.
+    long long total = 0;
+    for (int q = 0; q < 4; ++q) orb_min_quadrant[q] = orb_counts.front().quadrant[q];
+    for (const OrbCounts& c : orb_counts) {
+      total += c.total;
+      for (int q = 0; q < 4; ++q) orb_min_quadrant[q] = std::min(orb_min_quadrant[q], c.quadrant[q]);
+    }
+    orb_mean = static_cast<double>(total) / static_cast<double>(orb_counts.size());
+    out["orb_mean_keypoints"] = orb_mean;
+    out["orb_min_lower_quadrant"] = std::min(orb_min_quadrant[2], orb_min_quadrant[3]);
+    out["orb_min_quadrant"] = {{"upper_left", orb_min_quadrant[0]},
+                               {"upper_right", orb_min_quadrant[1]},
+                               {"lower_left", orb_min_quadrant[2]},
+                               {"lower_right", orb_min_quadrant[3]}};
+  }
   if (a.json) {
     std::cout << out.dump(2) << "\n";
     return;
@@ -187,11 +254,19 @@ void BenchRender(const BenchArgs& a, const Context& context) {
             << out["fps_unloaded_estimate"].get<double>() << " frames/s on " << threads
             << " idle cores)\n"
             << "  traversal only:  " << tm << " Mrays/s (same packets, no shading)\n"
-            << "  ratio:           " << (tm > 0 ? m / tm : 0.0) << "\n"
+            << "  ratio:           " << (tm > 0 ? m / tm : 0.0) << " (from CPU time: "
+            << out["ratio_cpu"].get<double>() << ")\n"
             << "  stages [ms]:     bvh update " << Median(bvh) << ", traversal " << Median(trav)
             << ", shading " << Median(shade) << ", noise " << Median(noise) << ", encode "
             << Median(encode) << "\n"
             << "  BVH build:       " << build_s << " s; " << renderer.EmbreeConfig() << "\n";
+  if (!orb_counts.empty()) {
+    std::cout << "  ORB (2000, 1.2, 8 levels, FAST 12): " << orb_mean
+              << " keypoints/frame; fewest in a frame per quadrant: upper left "
+              << orb_min_quadrant[0] << ", upper right " << orb_min_quadrant[1]
+              << ", lower left " << orb_min_quadrant[2] << ", lower right "
+              << orb_min_quadrant[3] << "\n";
+  }
 }
 
 }  // namespace
@@ -205,6 +280,8 @@ void RegisterBenchCommand(CLI::App& app, Context& context) {
   cmd->add_option("input", a->input, "Scene (render; default: built-in test street) or drive");
   cmd->add_option("--frames", a->frames, "Frames to measure")->check(CLI::Range(1, 1000000));
   cmd->add_option("--write-frames", a->write_frames, "Also write the rendered frames here (render)");
+  cmd->add_option("--camera", a->camera, "Render/camera config (YAML, configs/cameras/; render)");
+  cmd->add_flag("--orb", a->orb, "Count OpenCV ORB keypoints on the rendered frames (render)");
   cmd->add_flag("--json", a->json, "Print one JSON object");
   cmd->callback([a, &context] {
     if (a->target != "render") throw InternalError("'bench " + a->target + "' is not implemented yet");

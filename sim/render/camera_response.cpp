@@ -7,6 +7,71 @@
 #include "nav/core/random.h"
 
 namespace semnav::sim {
+namespace {
+
+// Standard normal quantile function (Acklam's rational approximation, relative error
+// < 1.2e-9), used only to tabulate the table below.
+double NormalQuantile(double p) {
+  static constexpr double a[] = {-3.969683028665376e+01, 2.209460984245205e+02,
+                                 -2.759285104469687e+02, 1.383577518672690e+02,
+                                 -3.066479806614716e+01, 2.506628277459239e+00};
+  static constexpr double b[] = {-5.447609879822406e+01, 1.615858368580409e+02,
+                                 -1.556989798598866e+02, 6.680131188771972e+01,
+                                 -1.328068155288572e+01};
+  static constexpr double c[] = {-7.784894002430293e-03, -3.223964580411365e-01,
+                                 -2.400758277161838e+00, -2.549732539343734e+00,
+                                 4.374664141464968e+00,  2.938163982698783e+00};
+  static constexpr double d[] = {7.784695709041462e-03, 3.224671290700398e-01,
+                                 2.445134137142996e+00, 3.754408661907416e+00};
+  constexpr double kLow = 0.02425;
+  const auto tail = [&](double q) {
+    return (((((c[0] * q + c[1]) * q + c[2]) * q + c[3]) * q + c[4]) * q + c[5]) /
+           ((((d[0] * q + d[1]) * q + d[2]) * q + d[3]) * q + 1.0);
+  };
+  if (p < kLow) return tail(std::sqrt(-2.0 * std::log(p)));
+  if (p > 1.0 - kLow) return -tail(std::sqrt(-2.0 * std::log(1.0 - p)));
+  const double q = p - 0.5, r = q * q;
+  return (((((a[0] * r + a[1]) * r + a[2]) * r + a[3]) * r + a[4]) * r + a[5]) * q /
+         (((((b[0] * r + b[1]) * r + b[2]) * r + b[3]) * r + b[4]) * r + 1.0);
+}
+
+// Normal deviates by inversion: the quantile function tabulated at the centres of kCells
+// equal-probability cells and interpolated linearly, so one 32-bit uniform gives one
+// deviate with a table read instead of log/sqrt/sin/cos. The distribution is the standard
+// normal truncated at +-3.67 sigma (Phi^-1(1 - 1 / 2 kCells)), which removes 0.4% of the
+// variance: far below what a sensor-noise model can resolve.
+class NormalTable {
+ public:
+  static constexpr int kBits = 12;
+  static constexpr int kCells = 1 << kBits;
+  NormalTable() {
+    for (int j = 0; j < kCells; ++j) {
+      value_[j] = static_cast<float>(NormalQuantile((j + 0.5) / kCells));
+    }
+    value_[kCells] = value_[kCells - 1];  // the last half cell is flat
+    slope_[kCells] = 0.0f;
+    for (int j = 0; j < kCells; ++j) slope_[j] = value_[j + 1] - value_[j];
+  }
+  // Deviate of a 32-bit uniform: cell from the top kBits bits, position in the cell from the
+  // next 16, measured from the cell's centre (the first half cell is flat, like the last).
+  float operator()(std::uint32_t bits) const {
+    const float x = static_cast<float>(bits >> (32 - kBits - 16)) * (1.0f / 65536.0f) - 0.5f;
+    if (x < 0.0f) return value_[0];
+    const int j = static_cast<int>(x);
+    return value_[j] + (x - static_cast<float>(j)) * slope_[j];
+  }
+
+ private:
+  float value_[kCells + 1];
+  float slope_[kCells + 1];
+};
+
+const NormalTable& Normals() {
+  static const NormalTable table;
+  return table;
+}
+
+}  // namespace
 
 double LogAverageRadiance(const ImageF& radiance) {
   constexpr double kDelta = 1e-4;
@@ -45,53 +110,58 @@ void ApplyCameraResponse(const ExposureOptions& exposure_options, const NoiseOpt
                          std::uint64_t seed, std::uint64_t frame_index, double exposure,
                          const ImageF& radiance, const std::vector<float>& cos4,
                          std::size_t begin, std::size_t end, Image8& out) {
+  // Single precision throughout: 8-bit output needs far less, and float math is as
+  // deterministic as double (no FMA contraction, no fast-math; ARCHITECTURE.md s8).
   // Output level k is the largest with s >= ((k - 0.5) / 255)^gamma: the same as
   // lround(255 s^(1/gamma)) without a pow() per pixel.
-  std::array<double, 257> threshold;
-  threshold[0] = -1.0;
-  for (int k = 1; k < 256; ++k) threshold[k] = std::pow((k - 0.5) / 255.0, exposure_options.gamma);
-  threshold[256] = 2.0;  // sentinel: s <= 1
+  std::array<float, 257> threshold;
+  threshold[0] = -1.0f;
+  for (int k = 1; k < 256; ++k) {
+    threshold[k] = static_cast<float>(std::pow((k - 0.5) / 255.0, exposure_options.gamma));
+  }
+  threshold[256] = 2.0f;  // sentinel: s <= 1
   // Coarse table: the level at s = j / kCoarse, a lower bound for s in [j, j + 1) / kCoarse;
   // the exact level follows by stepping up the thresholds (a few steps near black).
   constexpr int kCoarse = 4096;
   std::array<std::uint8_t, kCoarse + 1> coarse;
   for (int j = 0, k = 0; j <= kCoarse; ++j) {
-    const double sj = static_cast<double>(j) / kCoarse;
+    const float sj = static_cast<float>(j) / kCoarse;
     while (k < 255 && sj >= threshold[k + 1]) ++k;
     coarse[j] = static_cast<std::uint8_t>(k);
   }
   const RandomStream stream(seed, "render/sensor");
-  const double vignetting = exposure_options.vignetting;
-  const double read_var = noise.read_noise_e * noise.read_noise_e;
+  const float gain = static_cast<float>(exposure);
+  const bool vignetting = exposure_options.vignetting > 0.0;
+  const float vignetting_strength = static_cast<float>(exposure_options.vignetting);
+  const float full_well = static_cast<float>(noise.full_well_e);
+  const float inv_full_well = 1.0f / full_well;
+  const float read_var = static_cast<float>(noise.read_noise_e * noise.read_noise_e);
   // One keyed Philox block per kNoiseGroup consecutive pixels: 4 x 64 bits = 8 uniforms of
-  // 32 bits = 4 Box-Muller pairs = 8 normals. Shot and read noise are independent Gaussians,
-  // so their sum is one Gaussian of variance (electrons + read^2).
+  // 32 bits = 8 normals (NormalTable). Shot and read noise are independent Gaussians, so
+  // their sum is one Gaussian of variance (electrons + read^2). Groups are aligned to
+  // multiples of kNoiseGroup pixels, so a pixel's noise does not depend on the range split.
   constexpr std::size_t kNoiseGroup = 8;
-  double normals[kNoiseGroup];
+  const NormalTable& normal_table = Normals();
+  float normals[kNoiseGroup];
   std::size_t group = static_cast<std::size_t>(-1);
   for (std::size_t i = begin; i < end; ++i) {
-    double s = exposure * std::max(0.0f, radiance.data[i]);
-    if (vignetting > 0.0) s *= 1.0 - vignetting * (1.0 - cos4[i]);
-    s = std::min(s, 1.0);  // the well saturates before noise is read out
+    float s = gain * std::max(0.0f, radiance.data[i]);
+    if (vignetting) s *= 1.0f - vignetting_strength * (1.0f - cos4[i]);
+    s = std::min(s, 1.0f);  // the well saturates before noise is read out
     if (noise.enabled) {
       if (i / kNoiseGroup != group) {
         group = i / kNoiseGroup;
         RandomSequence r = stream.At(frame_index, group);
         for (std::size_t k = 0; k < kNoiseGroup; k += 2) {
           const std::uint64_t bits = r.Bits();
-          // Uniforms in (0, 1] and [0, 1) from the two 32-bit halves.
-          const double u1 = (static_cast<double>(bits >> 32) + 1.0) * 0x1p-32;
-          const double u2 = static_cast<double>(bits & 0xFFFFFFFFu) * 0x1p-32;
-          const double radius = std::sqrt(-2.0 * std::log(u1));
-          normals[k] = radius * std::cos(2.0 * M_PI * u2);
-          normals[k + 1] = radius * std::sin(2.0 * M_PI * u2);
+          normals[k] = normal_table(static_cast<std::uint32_t>(bits >> 32));
+          normals[k + 1] = normal_table(static_cast<std::uint32_t>(bits));
         }
       }
-      const double electrons = s * noise.full_well_e;
-      s = (electrons + std::sqrt(electrons + read_var) * normals[i % kNoiseGroup]) /
-          noise.full_well_e;
+      const float electrons = s * full_well;
+      s = (electrons + std::sqrt(electrons + read_var) * normals[i % kNoiseGroup]) * inv_full_well;
     }
-    s = std::clamp(s, 0.0, 1.0);
+    s = std::clamp(s, 0.0f, 1.0f);
     int level = coarse[static_cast<int>(s * kCoarse)];
     while (s >= threshold[level + 1]) ++level;
     out.data[i] = static_cast<std::uint8_t>(level);

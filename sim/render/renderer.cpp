@@ -34,6 +34,14 @@ inline Eigen::Vector3f Rotate(const Eigen::Matrix3f& R, const Eigen::Vector3f& v
           m[2] * v.x() + m[5] * v.y() + m[8] * v.z()};
 }
 
+// Per-triangle shading data computed once at load, in the mesh's (object) frame.
+struct TriangleShading {
+  Eigen::Vector3f normal = Eigen::Vector3f::Zero();  // unit (p1 - p0) x (p2 - p0); 0 if degenerate
+  // The vertex normals are not all parallel to `normal`: the shading normal must be
+  // interpolated. Otherwise interpolating gives the face normal, so it is used directly.
+  bool smooth = false;
+};
+
 struct GeometryRecord {
   const Mesh* mesh = nullptr;
   std::uint8_t label = 255;
@@ -41,6 +49,7 @@ struct GeometryRecord {
   float albedo = 0.5f;  // linear luminance of the base colour factor
   const internal::TexturePyramid* texture = nullptr;
   const std::vector<Eigen::Vector2f>* uv = nullptr;
+  std::vector<TriangleShading> triangles;
   std::vector<float> uv_from_position;  // per triangle, 2x3 row-major d(uv)/d(p_object)
 };
 
@@ -121,6 +130,7 @@ struct Renderer::Impl {
   std::vector<std::vector<Eigen::Vector3f>> sample_dirs;  // spp > 1 only
   std::vector<Eigen::Vector3f> ddx, ddy;                  // pixel-to-pixel differences
   std::vector<float> cos4;
+  ImageF radiance;  // per-frame linear radiance, kept to avoid an allocation per frame
 
   Impl(const Scene& s, const RenderOptions& o) : scene(s), options(o) {
     options.Validate();
@@ -174,6 +184,24 @@ struct Renderer::Impl {
 
     GeometryRecord rec;
     rec.mesh = &mesh;
+    const std::size_t n_triangles = mesh.indices.size() / 3;
+    rec.triangles.resize(n_triangles);
+    for (std::size_t k = 0; k < n_triangles; ++k) {
+      const std::uint32_t* idx = &mesh.indices[3 * k];
+      const Eigen::Vector3f& p0 = mesh.positions[idx[0]];
+      Eigen::Vector3f n = (mesh.positions[idx[1]] - p0).cross(mesh.positions[idx[2]] - p0);
+      n.normalize();  // Eigen leaves a zero vector zero
+      TriangleShading& tri = rec.triangles[k];
+      tri.normal = n;
+      if (!mesh.normals.empty()) {
+        for (int c = 0; c < 3; ++c) {
+          const Eigen::Vector3f& vn = mesh.normals[idx[c]];
+          const float len = vn.norm();
+          // Parallel within float rounding: |cos| of the angle to the face normal ~ 1.
+          tri.smooth = tri.smooth || !(std::abs(vn.dot(n)) >= (1.0f - 1e-6f) * len) || len == 0.0f;
+        }
+      }
+    }
     rec.label = LabelIndex(mesh.semantic_class);
     rec.instance = static_cast<std::uint16_t>(mesh.instance_id & 0xFFFFu);
     if (mesh.material >= 0) {
@@ -417,44 +445,51 @@ struct Renderer::Impl {
     Eigen::Vector3f position;
     Eigen::Vector3f geometric_normal;  // unit, facing the ray origin
     Eigen::Vector3f normal;            // shading normal, same side
-    float albedo = 0.0f;
+    float albedo = 0.0f;               // base colour; times the texture when `textured`
+    bool textured = false;
+    internal::TexturePyramid::Lookup texture;  // located (and prefetched), not yet fetched
   };
 
-  SurfacePoint Surface(const Packet& p, int k, const Eigen::Matrix3f& R) const {
+  // Fills `s` in place (a SurfacePoint with its texture lookup is large to return by value).
+  void Surface(const Packet& p, int k, const Eigen::Matrix3f& R, SurfacePoint& s) const {
     const InstanceFrame& f = instance_frames[p.rh.hit.instID[0][k]];
     const GeometryRecord& g = f.sub->geometries[p.rh.hit.geomID[k]];
-    const Mesh& m = *g.mesh;
     const std::size_t prim = p.rh.hit.primID[k];
+    const TriangleShading& tri = g.triangles[prim];
+    const Eigen::Vector3f D(p.rh.ray.dir_x[k], p.rh.ray.dir_y[k], p.rh.ray.dir_z[k]);
+    const float t = p.rh.ray.tfar[k];
+    s.textured = false;
+    s.position = Eigen::Vector3f(p.rh.ray.org_x[k], p.rh.ray.org_y[k], p.rh.ray.org_z[k]) + t * D;
+    Eigen::Vector3f ng = tri.normal;
+    if (!f.identity) {
+      ng = Rotate(f.normal_from_object, ng);
+      ng.normalize();
+    }
+    if (ng.dot(D) > 0.0f) ng = -ng;
+    s.geometric_normal = ng;
+    s.normal = ng;
+    s.albedo = g.albedo;
+    if (!tri.smooth && g.texture == nullptr) return;
+    const Mesh& m = *g.mesh;
     const std::uint32_t i0 = m.indices[3 * prim], i1 = m.indices[3 * prim + 1],
                         i2 = m.indices[3 * prim + 2];
     const float u = p.rh.hit.u[k], v = p.rh.hit.v[k], w = 1.0f - u - v;
-    const Eigen::Vector3f D(p.rh.ray.dir_x[k], p.rh.ray.dir_y[k], p.rh.ray.dir_z[k]);
-    const float t = p.rh.ray.tfar[k];
-    SurfacePoint s;
-    s.position = Eigen::Vector3f(p.rh.ray.org_x[k], p.rh.ray.org_y[k], p.rh.ray.org_z[k]) + t * D;
-    Eigen::Vector3f ng = (m.positions[i1] - m.positions[i0]).cross(m.positions[i2] - m.positions[i0]);
-    if (!f.identity) ng = Rotate(f.normal_from_object, ng);
-    ng.normalize();
-    if (ng.dot(D) > 0.0f) ng = -ng;
-    s.geometric_normal = ng;
-    if (!m.normals.empty()) {
+    if (tri.smooth) {
       Eigen::Vector3f n = w * m.normals[i0] + u * m.normals[i1] + v * m.normals[i2];
       if (!f.identity) n = Rotate(f.normal_from_object, n);
       const float len = n.norm();
       n = len > 1e-12f ? Eigen::Vector3f(n / len) : ng;
       s.normal = n.dot(ng) < 0.0f ? Eigen::Vector3f(-n) : n;
-    } else {
-      s.normal = ng;
     }
-    s.albedo = g.albedo;
     if (g.texture != nullptr) {
       const auto& uvs = *g.uv;
       const Eigen::Vector2f uv = w * uvs[i0] + u * uvs[i1] + v * uvs[i2];
-      // Ray differentials transferred to the surface (Igehy 1999, eq. 12).
-      const float d_dot_n = D.dot(ng);
+      // Ray differentials transferred to the surface (Igehy 1999, eq. 12):
+      // dP = t (dD - (dD . n / D . n) D).
+      const float inv_d_dot_n = 1.0f / D.dot(ng);
       const Eigen::Vector3f dDx = Rotate(R, ddx[p.pixel[k]]), dDy = Rotate(R, ddy[p.pixel[k]]);
-      Eigen::Vector3f dPx = t * dDx - (t * dDx.dot(ng) / d_dot_n) * D;
-      Eigen::Vector3f dPy = t * dDy - (t * dDy.dot(ng) / d_dot_n) * D;
+      Eigen::Vector3f dPx = t * (dDx - (dDx.dot(ng) * inv_d_dot_n) * D);
+      Eigen::Vector3f dPy = t * (dDy - (dDy.dot(ng) * inv_d_dot_n) * D);
       if (!f.identity) {
         dPx = Rotate(f.object_from_world, dPx);
         dPy = Rotate(f.object_from_world, dPy);
@@ -465,10 +500,16 @@ struct Renderer::Impl {
       const float dvx = (J[3] * dPx.x() + J[4] * dPx.y() + J[5] * dPx.z()) * th;
       const float duy = (J[0] * dPy.x() + J[1] * dPy.y() + J[2] * dPy.z()) * tw;
       const float dvy = (J[3] * dPy.x() + J[4] * dPy.y() + J[5] * dPy.z()) * th;
-      const float footprint = std::sqrt(std::max(dux * dux + dvx * dvx, duy * duy + dvy * dvy));
-      s.albedo *= g.texture->Sample(uv.x(), uv.y(), std::isfinite(footprint) ? footprint : 1e30f);
+      // Level of detail log2(footprint) = log2(footprint^2) / 2: no square root on the
+      // critical path; a non-finite footprint takes the coarsest level.
+      const float footprint_sq = std::max(dux * dux + dvx * dvx, duy * duy + dvy * dvy);
+      float lod = 0.0f;
+      if (!(footprint_sq <= 1.0f)) {
+        lod = std::isfinite(footprint_sq) ? 0.5f * std::log2(footprint_sq) : 1e30f;
+      }
+      g.texture->LocateLod(uv.x(), uv.y(), lod, s.texture);
+      s.textured = true;
     }
-    return s;
   }
 
   // Shades the hits of a traced primary packet: radiance per lane into `out`.
@@ -489,7 +530,7 @@ struct Renderer::Impl {
         out[k] = sky.Radiance(D.normalized(), o);
         continue;
       }
-      sp[k] = Surface(p, k, R);
+      Surface(p, k, R, sp[k]);
       if (sky.sun_up() && sp[k].normal.dot(L) > 0.0f && sp[k].geometric_normal.dot(L) > 0.0f) {
         const float t = p.rh.ray.tfar[k];
         const Eigen::Vector3f org = sp[k].position + (2e-3f + 2e-5f * t) * sp[k].geometric_normal;
@@ -519,10 +560,12 @@ struct Renderer::Impl {
       if (traversal) *traversal += Clock::now() - t0;
       for (int k = 0; k < kLanes; ++k) rays += shadow_valid[k] != 0;
     }
+    // Texels were prefetched by Surface(); the shadow rays gave them time to arrive.
     const float e_sky = sky.sky_irradiance(), e_ground = sky.ground_irradiance();
     for (int k = 0; k < kLanes; ++k) {
       if (!Hit(p, k)) continue;
-      const SurfacePoint& s = sp[k];
+      SurfacePoint& s = sp[k];
+      if (s.textured) s.albedo *= internal::TexturePyramid::Fetch(s.texture);
       float e = 0.5f * (e_sky * (1.0f + s.normal.z()) + e_ground * (1.0f - s.normal.z()));
       if (shadow_valid[k] != 0 && shadow.tfar[k] >= 0.0f) {
         e += sky.sun_irradiance() * s.normal.dot(L) * sky.CloudTransmittance(s.position);
@@ -567,20 +610,23 @@ RenderedFrame Renderer::Render(const Rigid3d& world_from_cam, double time_s,
   frame.instance = Image16(w, h, 0);
   frame.sun_elevation_deg = sky.solar().apparent_elevation_deg;
   frame.sun_azimuth_deg = sky.solar().azimuth_deg;
-  ImageF radiance(w, h, 0.0f);
+  // Reused between frames: every pixel is written by the tile loop before it is read.
+  if (im.radiance.width != w || im.radiance.height != h) im.radiance = ImageF(w, h, 0.0f);
+  ImageF& radiance = im.radiance;
 
   const Eigen::Matrix3f R = world_from_cam.rotation.toRotationMatrix().cast<float>();
   const Eigen::Vector3f o = world_from_cam.translation.cast<float>();
   const int tiles_x = (w + kTile - 1) / kTile, tiles_y = (h + kTile - 1) / kTile;
   const RTCScene top_scene = im.top.get();
   const int spp = im.options.spp;
-  std::atomic<std::int64_t> traversal_ns{0}, tile_ns{0};
+  std::atomic<std::int64_t> traversal_ns{0}, sampled_ns{0};
   std::atomic<std::uint64_t> ray_count{0};
   const bool timed = timings != nullptr;
 
   tbb::parallel_for(tbb::blocked_range<int>(0, tiles_x * tiles_y), [&](const auto& range) {
-    Clock::duration trav{0};
-    const Clock::time_point t0 = Clock::now();
+    // The traversal/shading split is measured on every 4th block (a diagonal pattern): a
+    // clock read costs ~20 ns, four per block would add several percent to the frame.
+    Clock::duration trav{0}, sampled_time{0};
     std::uint64_t rays = 0;
     Impl::Packet p;
     RTCIntersectContext context;
@@ -592,10 +638,13 @@ RenderedFrame Renderer::Render(const Rigid3d& world_from_cam, double time_s,
       const int tx = (tile % tiles_x) * kTile, ty = (tile / tiles_x) * kTile;
       for (int by = ty; by < std::min(ty + kTile, h); by += kBlock) {
         for (int bx = tx; bx < std::min(tx + kTile, w); bx += kBlock) {
+          const bool sampled = timed && ((bx + by) / kBlock) % 4 == 0;
+          const Clock::time_point tb = sampled ? Clock::now() : Clock::time_point();
+          Clock::duration* const trav_out = sampled ? &trav : nullptr;
           im.SetupPrimary(p, bx, by, im.centre_dirs, R, o);
-          const Clock::time_point ti = timed ? Clock::now() : Clock::time_point();
+          const Clock::time_point ti = sampled ? Clock::now() : Clock::time_point();
           rtcIntersect16(p.valid, top_scene, &context, &p.rh);
-          if (timed) trav += Clock::now() - ti;
+          if (sampled) trav += Clock::now() - ti;
           for (int k = 0; k < kLanes; ++k) {
             if (p.valid[k] == 0) continue;
             ++rays;
@@ -608,33 +657,34 @@ RenderedFrame Renderer::Render(const Rigid3d& world_from_cam, double time_s,
             frame.instance.data[i] = g.instance;
           }
           if (spp == 1) {
-            im.Shade(p, R, sky, top_scene, lane_radiance, rays, timed ? &trav : nullptr);
+            im.Shade(p, R, sky, top_scene, lane_radiance, rays, trav_out);
             for (int k = 0; k < kLanes; ++k) {
               if (p.valid[k] != 0) radiance.data[p.pixel[k]] = lane_radiance[k];
             }
-            continue;
+          } else {
+            std::fill(lane_sum, lane_sum + kLanes, 0.0f);
+            for (int s = 0; s < spp; ++s) {
+              im.SetupPrimary(p, bx, by, im.sample_dirs[s], R, o);
+              const Clock::time_point ts = sampled ? Clock::now() : Clock::time_point();
+              rtcIntersect16(p.valid, top_scene, &context, &p.rh);
+              if (sampled) trav += Clock::now() - ts;
+              for (int k = 0; k < kLanes; ++k) rays += p.valid[k] != 0;
+              im.Shade(p, R, sky, top_scene, lane_radiance, rays, trav_out);
+              for (int k = 0; k < kLanes; ++k) lane_sum[k] += lane_radiance[k];
+            }
+            const float inv = 1.0f / static_cast<float>(spp);
+            for (int k = 0; k < kLanes; ++k) {
+              if (p.valid[k] != 0) radiance.data[p.pixel[k]] = lane_sum[k] * inv;
+            }
           }
-          std::fill(lane_sum, lane_sum + kLanes, 0.0f);
-          for (int s = 0; s < spp; ++s) {
-            im.SetupPrimary(p, bx, by, im.sample_dirs[s], R, o);
-            const Clock::time_point ts = timed ? Clock::now() : Clock::time_point();
-            rtcIntersect16(p.valid, top_scene, &context, &p.rh);
-            if (timed) trav += Clock::now() - ts;
-            for (int k = 0; k < kLanes; ++k) rays += p.valid[k] != 0;
-            im.Shade(p, R, sky, top_scene, lane_radiance, rays, timed ? &trav : nullptr);
-            for (int k = 0; k < kLanes; ++k) lane_sum[k] += lane_radiance[k];
-          }
-          const float inv = 1.0f / static_cast<float>(spp);
-          for (int k = 0; k < kLanes; ++k) {
-            if (p.valid[k] != 0) radiance.data[p.pixel[k]] = lane_sum[k] * inv;
-          }
+          if (sampled) sampled_time += Clock::now() - tb;
         }
       }
     }
     ray_count += rays;
     if (timed) {
       traversal_ns += std::chrono::duration_cast<std::chrono::nanoseconds>(trav).count();
-      tile_ns += std::chrono::duration_cast<std::chrono::nanoseconds>(Clock::now() - t0).count();
+      sampled_ns += std::chrono::duration_cast<std::chrono::nanoseconds>(sampled_time).count();
     }
   });
   im.device.Check("rendering");
@@ -653,7 +703,7 @@ RenderedFrame Renderer::Render(const Rigid3d& world_from_cam, double time_s,
   if (timings != nullptr) {
     const double tiles_s = Seconds(t_tiles - t_bvh);
     const double fraction =
-        tile_ns.load() > 0 ? static_cast<double>(traversal_ns.load()) / tile_ns.load() : 0.0;
+        sampled_ns.load() > 0 ? static_cast<double>(traversal_ns.load()) / sampled_ns.load() : 0.0;
     timings->bvh_update_s = Seconds(t_bvh - t_start);
     timings->traversal_s = tiles_s * fraction;
     timings->shading_s = tiles_s * (1.0 - fraction);

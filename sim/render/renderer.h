@@ -47,7 +47,8 @@ struct RenderedFrame {
 };
 
 /// Wall time of the stages of one Render() call [s]; traversal and shading split the tile
-/// phase in proportion to the thread time spent inside Embree calls vs. outside them.
+/// phase in proportion to the thread time spent inside Embree calls vs. outside them,
+/// measured on every 4th 4x4 block (clock reads on every block would cost several percent).
 struct RenderTimings {
   double bvh_update_s = 0.0;
   double traversal_s = 0.0;

@@ -78,6 +78,7 @@ TexturePyramid::TexturePyramid(const Texture& texture)
                                   0.0722f * SrgbToLinear(p[2])
                             : SrgbToLinear(p[0]);
   }
+  SetMasks(base);
   levels_.push_back(std::move(base));
   while (levels_.back().width > 1 || levels_.back().height > 1) {
     const Level& src = levels_.back();
@@ -97,40 +98,81 @@ TexturePyramid::TexturePyramid(const Texture& texture)
             0.25f * (at(x0, y0) + at(x1, y0) + at(x0, y1) + at(x1, y1));
       }
     }
+    SetMasks(dst);
     levels_.push_back(std::move(dst));
   }
 }
 
-float TexturePyramid::Bilinear(const Level& level, float u, float v) const {
+void TexturePyramid::SetMasks(Level& level) const {
+  const auto pow2 = [](int n) { return n > 0 && (n & (n - 1)) == 0; };
+  level.mask_x = wrap_u_ == TextureWrap::kRepeat && pow2(level.width) ? level.width - 1 : -1;
+  level.mask_y = wrap_v_ == TextureWrap::kRepeat && pow2(level.height) ? level.height - 1 : -1;
+}
+
+void TexturePyramid::LocateLevel(const Level& level, float u, float v, const float** texel,
+                                 float& ax, float& ay) const {
   // Texel centres at (i + 0.5) / n (glTF/OpenGL convention).
   const float x = u * level.width - 0.5f, y = v * level.height - 0.5f;
   const float fx = std::floor(x), fy = std::floor(y);
-  const float ax = x - fx, ay = y - fy;
+  ax = x - fx;
+  ay = y - fy;
   // Large |u| (tiled ground) must not overflow int.
   const auto to_int = [](float f) {
     return static_cast<int>(std::clamp(f, -1.0e9f, 1.0e9f));
   };
   const int ix = to_int(fx), iy = to_int(fy);
   int x0, x1, y0, y1;
-  WrapPair(ix, level.width, wrap_u_, x0, x1);
-  WrapPair(iy, level.height, wrap_v_, y0, y1);
-  const float* t = level.texels.data();
-  const std::size_t w = level.width;
-  const float top = t[y0 * w + x0] + ax * (t[y0 * w + x1] - t[y0 * w + x0]);
-  const float bottom = t[y1 * w + x0] + ax * (t[y1 * w + x1] - t[y1 * w + x0]);
-  return top + ay * (bottom - top);
+  if (level.mask_x >= 0) {
+    // Two's complement: i & (n - 1) is i mod n for negative i too.
+    x0 = ix & level.mask_x;
+    x1 = (ix + 1) & level.mask_x;
+  } else {
+    WrapPair(ix, level.width, wrap_u_, x0, x1);
+  }
+  if (level.mask_y >= 0) {
+    y0 = iy & level.mask_y;
+    y1 = (iy + 1) & level.mask_y;
+  } else {
+    WrapPair(iy, level.height, wrap_v_, y0, y1);
+  }
+  const float* row0 = level.texels.data() + static_cast<std::size_t>(y0) * level.width;
+  const float* row1 = level.texels.data() + static_cast<std::size_t>(y1) * level.width;
+  texel[0] = row0 + x0;
+  texel[1] = row0 + x1;
+  texel[2] = row1 + x0;
+  texel[3] = row1 + x1;
+  for (int k = 0; k < 4; ++k) __builtin_prefetch(texel[k]);
+}
+
+void TexturePyramid::Locate(float u, float v, float footprint_texels, Lookup& l) const {
+  LocateLod(u, v, footprint_texels > 1.0f ? std::log2(footprint_texels) : 0.0f, l);
+}
+
+void TexturePyramid::LocateLod(float u, float v, float lod, Lookup& l) const {
+  l.blend = 0.0f;
+  l.ax[1] = l.ay[1] = 0.0f;
+  if (!std::isfinite(u) || !std::isfinite(v)) {
+    for (const float*& t : l.texel) t = levels_.back().texels.data();
+    l.ax[0] = l.ay[0] = 0.0f;
+    return;
+  }
+  const int last = num_levels() - 1;
+  if (!(lod > 0.0f)) lod = 0.0f;  // negative or NaN: the finest level
+  const int l0 = lod < static_cast<float>(last) ? static_cast<int>(lod) : last;
+  LocateLevel(levels_[l0], u, v, l.texel, l.ax[0], l.ay[0]);
+  const float a = l0 == last ? 0.0f : lod - static_cast<float>(l0);
+  if (a == 0.0f) {
+    for (int k = 0; k < 4; ++k) l.texel[4 + k] = l.texel[k];
+    return;
+  }
+  LocateLevel(levels_[l0 + 1], u, v, l.texel + 4, l.ax[1], l.ay[1]);
+  l.blend = a;
 }
 
 float TexturePyramid::Sample(float u, float v, float footprint_texels) const {
-  if (!std::isfinite(u) || !std::isfinite(v)) return levels_.back().texels[0];
-  const float lod = footprint_texels > 1.0f ? std::log2(footprint_texels) : 0.0f;
-  const int last = num_levels() - 1;
-  if (!(lod < static_cast<float>(last))) return Bilinear(levels_[last], u, v);
-  const int l0 = static_cast<int>(lod);
-  const float a = lod - static_cast<float>(l0);
-  const float s0 = Bilinear(levels_[l0], u, v);
-  if (a == 0.0f) return s0;
-  return s0 + a * (Bilinear(levels_[l0 + 1], u, v) - s0);
+  Lookup l;
+  Locate(u, v, footprint_texels, l);
+  return Fetch(l);
 }
 
 }  // namespace semnav::sim::internal

@@ -18,7 +18,35 @@ class TexturePyramid {
 
   /// Linear luminance at texture coordinates (u, v) (glTF: v = 0 is the top row) for a
   /// footprint of `footprint_texels` level-0 texels per pixel; wrap modes per axis.
+  /// Equal to Fetch of the Locate of the same arguments.
   float Sample(float u, float v, float footprint_texels) const;
+
+  /// The texels and weights of one trilinear lookup. Sample() in two halves, so that a
+  /// renderer can locate the lookups of a whole ray packet (which prefetches their texels),
+  /// do other work while the cache lines arrive, then fetch: texture reads are cache misses
+  /// on long dependency chains otherwise.
+  struct Lookup {
+    const float* texel[8];  // finer level (x0,y0) (x1,y0) (x0,y1) (x1,y1), then coarser level
+    float ax[2], ay[2];     // bilinear weights of x1 and y1 per level
+    float blend;            // weight of the coarser level; 0 = the finer level alone
+  };
+  /// Computes a lookup into `out` and prefetches its texels; the pyramid must outlive it.
+  void Locate(float u, float v, float footprint_texels, Lookup& out) const;
+  /// The same for a level of detail log2(footprint_texels) given directly (>= 0; values at
+  /// or past the last level select the last level).
+  void LocateLod(float u, float v, float lod, Lookup& out) const;
+  /// The luminance of a located lookup.
+  static float Fetch(const Lookup& lookup) {
+    const auto bilinear = [&](int l) {
+      const float* const* t = &lookup.texel[4 * l];
+      const float top = *t[0] + lookup.ax[l] * (*t[1] - *t[0]);
+      const float bottom = *t[2] + lookup.ax[l] * (*t[3] - *t[2]);
+      return top + lookup.ay[l] * (bottom - top);
+    };
+    const float s0 = bilinear(0);
+    if (lookup.blend == 0.0f) return s0;
+    return s0 + lookup.blend * (bilinear(1) - s0);
+  }
 
   int width() const { return levels_.front().width; }
   int height() const { return levels_.front().height; }
@@ -33,9 +61,16 @@ class TexturePyramid {
   struct Level {
     int width = 0;
     int height = 0;
+    // width - 1 / height - 1 when that dimension is a power of two and wraps with kRepeat
+    // (wrapping is then a bit mask, not a division); -1 otherwise.
+    int mask_x = -1;
+    int mask_y = -1;
     std::vector<float> texels;
   };
-  float Bilinear(const Level& level, float u, float v) const;
+  // Texel pointers (x0,y0) (x1,y0) (x0,y1) (x1,y1) and weights of a bilinear lookup.
+  void LocateLevel(const Level& level, float u, float v, const float** texel, float& ax,
+                   float& ay) const;
+  void SetMasks(Level& level) const;
 
   std::vector<Level> levels_;
   TextureWrap wrap_u_;
