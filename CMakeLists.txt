@@ -40,7 +40,7 @@ set(SEMNAV_MODULES
   nav/core
   scenes
   sim/scene sim/trajectory sim/sensors sim/segmentation sim/render sim/drive
-  nav/semantic nav/tracking nav/estimation nav/mapping nav/localization
+  nav/semantic nav/tracking nav/estimation nav/odometry nav/mapping nav/localization
   eval/doctor eval/metrics eval/experiments eval/cli)
 foreach(module IN LISTS SEMNAV_MODULES)
   if(EXISTS ${PROJECT_SOURCE_DIR}/${module}/CMakeLists.txt)

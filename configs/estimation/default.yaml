@@ -5,6 +5,7 @@ window_size: 10              # keyframes in the optimization
 max_iterations: 10           # Levenberg-Marquardt iterations per keyframe
 num_threads: 1               # 1 is bit-reproducible
 marginalization: schur       # schur | fix_oldest
+marginalize_landmarks: true  # schur: keep what the oldest keyframe's observations add to landmarks
 imu:                         # Kalibr units (MicroStrain 3DM-GX4-class MEMS)
   gyroscope_noise_density: 2.0e-4      # [rad/s/sqrt(Hz)]
   accelerometer_noise_density: 2.0e-3  # [m/s^2/sqrt(Hz)]

@@ -65,6 +65,8 @@ int Run(int argc, char** argv) {
   RegisterDriveCommand(app, context);
   RegisterRenderCommand(app, context);
   RegisterBenchCommand(app, context);
+  RegisterNavCommand(app, context);
+  RegisterEvalCommand(app, context);
   RegisterStubCommands(app, context);
   RegisterSceneMakeCommand(app, context);
   RegisterSceneInfoCommand(app, context);

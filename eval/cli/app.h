@@ -64,6 +64,12 @@ void RegisterDriveCommand(CLI::App& app, Context& context);
 /// `render` (render_command.cpp) and `bench` (bench_command.cpp).
 void RegisterRenderCommand(CLI::App& app, Context& context);
 void RegisterBenchCommand(CLI::App& app, Context& context);
+/// `nav` (nav_command.cpp): odometry on a drive.
+void RegisterNavCommand(CLI::App& app, Context& context);
+/// `eval` (eval_command.cpp): a run's metrics against truth. Returns the command so that
+/// subcommands (`eval seg`, `eval resection`) can be added to it; call before
+/// RegisterStubCommands.
+CLI::App* RegisterEvalCommand(CLI::App& app, Context& context);
 /// `scene make` (scene_make_command.cpp); call after RegisterStubCommands (it adds the
 /// subcommand to the existing `scene` parent).
 void RegisterSceneMakeCommand(CLI::App& app, Context& context);

@@ -53,21 +53,8 @@ void RegisterStubCommands(CLI::App& app, Context& context) {
   map->add_option("--noise", a->noise, "Segmentation noise config");
   map->add_option("--seed", a->seed, "Noise seed");
 
-  CLI::App* nav = Stub(app, "nav", "nav", "Run the navigation system on a drive", context);
-  nav->add_option("drive", a->input, "Drive folder")->required();
-  nav->add_option("--map", a->map, "Landmark map (GPS-denied navigation); none = odometry");
-  nav->add_option("-o,--output", a->output, "Run folder")->required();
-  nav->add_option("--gate", a->gate, "off | mode | bayes")->check(gates);
-  nav->add_option("--noise", a->noise, "Segmentation noise config");
-  nav->add_option("--seed", a->seed, "Noise seed");
-
-  // `eval seg` is real (eval_seg_command.cpp): the stub runs only for `eval` itself.
-  CLI::App* eval = AddCommand(app, "eval", "Evaluate a run against ground truth [not implemented yet]");
-  eval->callback([eval, &context] {
-    if (eval->get_subcommands().empty()) NotImplemented("eval", context);
-  });
-  eval->add_option("run", a->input, "Run folder");
-  eval->add_flag("--json", a->json, "Print one JSON object");
+  // `eval` itself is eval_command.cpp (RegisterEvalCommand, called before this).
+  CLI::App* eval = app.get_subcommand("eval");
   CLI::App* resection = Stub(*eval, "resection", "eval resection", "Camera resection against a map", context);
   resection->add_option("drive", a->input, "Drive folder")->required();
   resection->add_option("--map", a->map, "Landmark map")->required();

@@ -9,6 +9,8 @@
 #include <ceres/solver.h>
 
 #include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
+#include <Eigen/QR>
 
 #include "nav/core/errors.h"
 #include "nav/core/time.h"
@@ -74,7 +76,8 @@ SlidingWindowSmoother::SlidingWindowSmoother(const SmootherOptions& options, con
 
 SlidingWindowSmoother::~SlidingWindowSmoother() = default;
 
-void SlidingWindowSmoother::Initialize(const NavState& initial) {
+void SlidingWindowSmoother::Initialize(const NavState& initial,
+                                       const std::vector<LandmarkObservation>& observations) {
   keyframes_.clear();
   landmarks_.clear();
   imu_buffer_.clear();
@@ -95,7 +98,33 @@ void SlidingWindowSmoother::Initialize(const NavState& initial) {
                              BlockKind::kVector3},
       std::move(x_lin), Eigen::MatrixXd(sigma.cwiseInverse().asDiagonal()),
       Eigen::VectorXd::Zero(15));
+  prior_blocks_ = {kf->pose.data(), kf->v.data(), kf->bg.data(), kf->ba.data()};
+  AddObservations(observations, *kf);
   keyframes_.push_back(std::move(kf));
+}
+
+int SlidingWindowSmoother::AddObservations(const std::vector<LandmarkObservation>& observations,
+                                           Keyframe& kf) {
+  int dropped = 0;
+  for (const LandmarkObservation& o : observations) {
+    const std::optional<Eigen::Vector3d> ray = rig_.camera.Unproject(o.pixel);
+    if (!ray || kf.observations.count(o.id)) {
+      ++dropped;
+      continue;
+    }
+    kf.observations.emplace(o.id, ray->head<2>());
+    Landmark& lm = landmarks_[o.id];
+    lm.usable = o.usable;
+    if (!o.usable) lm.triangulated = false;  // re-triangulated if the gate accepts it again
+  }
+  return dropped;
+}
+
+std::vector<LandmarkId> SlidingWindowSmoother::LandmarksToMarginalize() const {
+  std::vector<LandmarkId> ids;
+  if (keyframes_.empty() || static_cast<int>(keyframes_.size()) < options_.window_size) return ids;
+  for (const auto& [id, xy] : keyframes_.front()->observations) ids.push_back(id);
+  return ids;
 }
 
 NavState SlidingWindowSmoother::LatestState() const {
@@ -112,7 +141,7 @@ std::vector<NavState> SlidingWindowSmoother::WindowStates() const {
 std::vector<LandmarkEstimate> SlidingWindowSmoother::Landmarks() const {
   std::vector<LandmarkEstimate> out;
   for (const auto& [id, lm] : landmarks_) {
-    if (!lm.triangulated) continue;
+    if (!lm.triangulated || !lm.usable) continue;
     LandmarkEstimate e;
     e.id = id;
     e.p_in_world_m = lm.p_in_world;
@@ -209,7 +238,8 @@ int SlidingWindowSmoother::TriangulateNewLandmarks() {
   for (const auto& kf : keyframes_) {
     const Rigid3d world_from_cam = WorldFromCam(*kf);
     for (const auto& [id, xy] : kf->observations) {
-      if (landmarks_.at(id).triangulated) continue;
+      const Landmark& lm = landmarks_.at(id);
+      if (lm.triangulated || !lm.usable) continue;
       pending[id].push_back({world_from_cam, xy});
     }
   }
@@ -244,8 +274,7 @@ void SlidingWindowSmoother::Solve(SmootherStepSummary& summary) {
   }
   Keyframe& oldest = *keyframes_.front();
   if (prior_) {
-    problem.AddResidualBlock(prior_.get(), nullptr, oldest.pose.data(), oldest.v.data(),
-                             oldest.bg.data(), oldest.ba.data());
+    problem.AddResidualBlock(prior_.get(), nullptr, prior_blocks_);
   } else {
     problem.SetParameterBlockConstant(oldest.pose.data());
     problem.SetParameterBlockConstant(oldest.v.data());
@@ -269,7 +298,7 @@ void SlidingWindowSmoother::Solve(SmootherStepSummary& summary) {
   // Landmarks with two or more observations in the window, in front of every camera.
   int newest_observations_used = 0;
   for (auto& [id, lm] : landmarks_) {
-    if (!lm.triangulated) continue;
+    if (!lm.triangulated || !lm.usable) continue;
     std::vector<Keyframe*> observers;
     bool in_front = true;
     for (const auto& kf : keyframes_) {
@@ -359,7 +388,7 @@ int SlidingWindowSmoother::RemoveOutliers() {
     const Rigid3d cam_from_world = WorldFromCam(*kf).Inverse();
     for (auto it = kf->observations.begin(); it != kf->observations.end();) {
       const Landmark& lm = landmarks_.at(it->first);
-      if (!lm.triangulated) {
+      if (!lm.triangulated || !lm.usable) {
         ++it;
         continue;
       }
@@ -381,43 +410,180 @@ int SlidingWindowSmoother::RemoveOutliers() {
   return removed;
 }
 
+namespace {
+
+// Tangent-space factor (J, r) with J^T J = H and J^T r = b for a PSD information matrix H,
+// by eigen-decomposition (eigenvalues below a relative threshold dropped); empty when H ~ 0.
+bool FactorFromInformation(const Eigen::MatrixXd& H, const Eigen::VectorXd& b,
+                           Eigen::MatrixXd& J, Eigen::VectorXd& r) {
+  const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(0.5 * (H + H.transpose()));
+  const Eigen::VectorXd& lambda = eig.eigenvalues();
+  const double max_lambda = lambda.size() > 0 ? lambda.maxCoeff() : 0.0;
+  if (!(max_lambda > 0.0)) return false;
+  std::vector<int> keep;
+  for (int i = 0; i < lambda.size(); ++i) {
+    if (lambda[i] > 1e-10 * max_lambda) keep.push_back(i);
+  }
+  J.resize(static_cast<int>(keep.size()), H.cols());
+  r.resize(static_cast<int>(keep.size()));
+  for (std::size_t k = 0; k < keep.size(); ++k) {
+    const Eigen::VectorXd v = eig.eigenvectors().col(keep[k]);
+    const double s = std::sqrt(lambda[keep[k]]);
+    J.row(static_cast<int>(k)) = s * v.transpose();
+    r[static_cast<int>(k)] = v.dot(b) / s;
+  }
+  return true;
+}
+
+}  // namespace
+
 void SlidingWindowSmoother::MarginalizeOldest() {
   SEMNAV_CHECK_GE(keyframes_.size(), 2u);
   Keyframe& k0 = *keyframes_[0];
   Keyframe& k1 = *keyframes_[1];
   if (options_.marginalization == MarginalizationMode::kSchur) {
-    const std::vector<const ceres::Manifold*> state_manifolds = {&pose_manifold_, nullptr, nullptr,
-                                                                 nullptr};
+    // Variables by parameter block: k0's four blocks are marginalized, everything else kept.
+    struct Variable {
+      double* block;
+      BlockKind kind;
+      bool marginalize;
+    };
+    std::vector<Variable> variables;
+    std::map<const double*, int> index_of;
+    const auto var = [&](double* block, BlockKind kind, bool marginalize) {
+      auto it = index_of.find(block);
+      if (it != index_of.end()) return it->second;
+      const int index = static_cast<int>(variables.size());
+      variables.push_back({block, kind, marginalize});
+      index_of.emplace(block, index);
+      return index;
+    };
+    const auto kind_of_block = [&](const double* block) {
+      for (const auto& kf : keyframes_) {
+        if (block == kf->pose.data()) return BlockKind::kPose;
+      }
+      return BlockKind::kVector3;
+    };
+    const auto manifold = [&](BlockKind kind) -> const ceres::Manifold* {
+      return kind == BlockKind::kPose ? &pose_manifold_ : nullptr;
+    };
+    const std::array<double*, 4> k0_blocks = {k0.pose.data(), k0.v.data(), k0.bg.data(), k0.ba.data()};
+    const std::array<double*, 4> k1_blocks = {k1.pose.data(), k1.v.data(), k1.bg.data(), k1.ba.data()};
+    for (int b = 0; b < 4; ++b) var(k0_blocks[b], b == 0 ? BlockKind::kPose : BlockKind::kVector3, true);
+    for (int b = 0; b < 4; ++b) var(k1_blocks[b], b == 0 ? BlockKind::kPose : BlockKind::kVector3, false);
+
     std::vector<LinearizedFactor> factors;
     if (prior_) {
-      factors.push_back(
-          LinearizeCostFunction(*prior_, nullptr, k0.Blocks(), state_manifolds, {0, 1, 2, 3}));
+      std::vector<const double*> blocks;
+      std::vector<const ceres::Manifold*> manifolds;
+      std::vector<int> indices;
+      for (double* block : prior_blocks_) {
+        const BlockKind kind = kind_of_block(block);
+        const bool in_k0 = std::find(k0_blocks.begin(), k0_blocks.end(), block) != k0_blocks.end();
+        indices.push_back(var(block, kind, in_k0));
+        blocks.push_back(block);
+        manifolds.push_back(manifold(kind));
+      }
+      factors.push_back(LinearizeCostFunction(*prior_, nullptr, blocks, manifolds, indices));
     }
-    std::vector<const double*> both = k0.Blocks();
-    for (const double* b : k1.Blocks()) both.push_back(b);
-    std::vector<const ceres::Manifold*> both_manifolds = state_manifolds;
-    both_manifolds.insert(both_manifolds.end(), state_manifolds.begin(), state_manifolds.end());
-    factors.push_back(LinearizeCostFunction(*k1.imu_cost, nullptr, both, both_manifolds,
-                                            {0, 1, 2, 3, 4, 5, 6, 7}));
+    {
+      std::vector<const double*> both(k0_blocks.begin(), k0_blocks.end());
+      both.insert(both.end(), k1_blocks.begin(), k1_blocks.end());
+      std::vector<const ceres::Manifold*> both_manifolds = {&pose_manifold_, nullptr, nullptr, nullptr,
+                                                            &pose_manifold_, nullptr, nullptr, nullptr};
+      factors.push_back(LinearizeCostFunction(*k1.imu_cost, nullptr, both, both_manifolds,
+                                              {0, 1, 2, 3, 4, 5, 6, 7}));
+    }
     for (const GpsPositionMeasurement& g : k0.gps) {
       const std::unique_ptr<ceres::CostFunction> cost(GpsPositionFactor::Create(
           g.antenna_in_world_m, g.cov_m2, options_.gps_lever_arm_in_body_m));
       factors.push_back(
           LinearizeCostFunction(*cost, nullptr, {k0.pose.data()}, {&pose_manifold_}, {0}));
     }
-    // The oldest keyframe's reprojection factors are dropped, not marginalized (see
-    // docs/preintegration.md s7): their landmarks stay in the window, and marginalizing them
-    // would turn the prior dense over landmarks.
-    const MarginalizationResult m =
-        Marginalize({6, 3, 3, 3, 6, 3, 3, 3}, {true, true, true, true, false, false, false, false},
-                    factors);
-    std::vector<Eigen::VectorXd> x_lin = {k1.pose, k1.v, k1.bg, k1.ba};
-    prior_ = std::make_unique<LinearizedPrior>(
-        std::vector<BlockKind>{BlockKind::kPose, BlockKind::kVector3, BlockKind::kVector3,
-                               BlockKind::kVector3},
-        std::move(x_lin), m.jacobian, m.residual);
+    if (options_.marginalize_landmarks) {
+      // For each landmark k0 observes that stays in the window: the information its k0
+      // observation adds, on the observers' poses, with the landmark eliminated. Each
+      // observation set is projected onto the left nullspace of its landmark Jacobian
+      // (the Schur complement of the point), and the difference of the information with and
+      // without the k0 observation goes into the prior, so the observations that stay active
+      // are not counted twice.
+      for (const auto& [id, xy0] : k0.observations) {
+        const Landmark& lm = landmarks_.at(id);
+        if (!lm.triangulated || !lm.usable) continue;
+        std::vector<Keyframe*> observers;
+        for (const auto& kf : keyframes_) {
+          if (kf->observations.count(id)) observers.push_back(kf.get());
+        }
+        if (observers.size() < 2) continue;
+        const int m = static_cast<int>(observers.size());
+        Eigen::MatrixXd Jx = Eigen::MatrixXd::Zero(2 * m, 6 * m);
+        Eigen::MatrixXd Jl(2 * m, 3);
+        Eigen::VectorXd r(2 * m);
+        bool ok = true;
+        for (int k = 0; k < m && ok; ++k) {
+          const std::unique_ptr<ceres::CostFunction> cost(ReprojectionFactor::Create(
+              observers[k]->observations.at(id), rig_.body_from_cam, rig_.camera.fx,
+              rig_.camera.fy, options_.pixel_sigma_px));
+          const LinearizedFactor f = LinearizeCostFunction(
+              *cost, loss_.get(), {observers[k]->pose.data(), lm.p_in_world.data()},
+              {&pose_manifold_, nullptr}, {0, 1});
+          ok = f.residual.size() == 2;
+          if (!ok) break;
+          Jx.block(2 * k, 6 * k, 2, 6) = f.jacobians[0];
+          Jl.block(2 * k, 0, 2, 3) = f.jacobians[1];
+          r.segment(2 * k, 2) = f.residual;
+        }
+        if (!ok) continue;
+        const auto projected_information = [&](int first_row, int rows, Eigen::MatrixXd& H,
+                                                Eigen::VectorXd& b) {
+          H = Eigen::MatrixXd::Zero(6 * m, 6 * m);
+          b = Eigen::VectorXd::Zero(6 * m);
+          if (rows <= 3) return;
+          const Eigen::HouseholderQR<Eigen::MatrixXd> qr(Jl.middleRows(first_row, rows));
+          const Eigen::MatrixXd Qt = qr.householderQ().transpose();
+          const Eigen::MatrixXd A = Qt.bottomRows(rows - 3) * Jx.middleRows(first_row, rows);
+          const Eigen::VectorXd e = Qt.bottomRows(rows - 3) * r.segment(first_row, rows);
+          H = A.transpose() * A;
+          b = A.transpose() * e;
+        };
+        // observers[0] is k0 (the oldest keyframe comes first).
+        Eigen::MatrixXd H_all, H_rest, J;
+        Eigen::VectorXd b_all, b_rest, e;
+        projected_information(0, 2 * m, H_all, b_all);
+        projected_information(2, 2 * m - 2, H_rest, b_rest);
+        if (!FactorFromInformation(H_all - H_rest, b_all - b_rest, J, e)) continue;
+        LinearizedFactor f;
+        f.residual = e;
+        for (int k = 0; k < m; ++k) {
+          f.variables.push_back(var(observers[k]->pose.data(), BlockKind::kPose, k == 0));
+          f.jacobians.push_back(J.middleCols(6 * k, 6));
+        }
+        factors.push_back(std::move(f));
+      }
+    }
+    // The oldest keyframe's remaining reprojection factors (landmarks seen nowhere else) are
+    // dropped: a single view of an eliminated point carries no pose information.
+    std::vector<int> tangent_sizes;
+    std::vector<bool> marginalize;
+    for (const Variable& v : variables) {
+      tangent_sizes.push_back(TangentSize(v.kind));
+      marginalize.push_back(v.marginalize);
+    }
+    const MarginalizationResult result = Marginalize(tangent_sizes, marginalize, factors);
+    std::vector<BlockKind> kinds;
+    std::vector<Eigen::VectorXd> x_lin;
+    prior_blocks_.clear();
+    for (const Variable& v : variables) {
+      if (v.marginalize) continue;
+      kinds.push_back(v.kind);
+      x_lin.push_back(Eigen::Map<const Eigen::VectorXd>(v.block, AmbientSize(v.kind)));
+      prior_blocks_.push_back(v.block);
+    }
+    prior_ = std::make_unique<LinearizedPrior>(std::move(kinds), std::move(x_lin), result.jacobian,
+                                               result.residual);
   } else {
     prior_.reset();
+    prior_blocks_.clear();
   }
   k1.imu_cost.reset();
   k1.preintegrated.reset();
@@ -470,15 +636,7 @@ SmootherStepSummary SlidingWindowSmoother::AddKeyframe(const KeyframeInput& inpu
   NavState predicted = kf->preintegrated->Predict(prev.State(), gravity_);
   predicted.t_ns = input.t_ns;
   kf->SetState(predicted);
-  for (const LandmarkObservation& o : input.observations) {
-    const std::optional<Eigen::Vector3d> ray = rig_.camera.Unproject(o.pixel);
-    if (!ray || kf->observations.count(o.id)) {
-      ++summary.num_dropped_observations;
-      continue;
-    }
-    kf->observations.emplace(o.id, ray->head<2>());
-    landmarks_.try_emplace(o.id);
-  }
+  summary.num_dropped_observations += AddObservations(input.observations, *kf);
   for (const GpsPositionMeasurement& g : input.gps) {
     const bool on_time = std::abs(SecondsFromNs(g.t_ns - input.t_ns)) <= options_.gps_max_time_offset_s;
     const bool valid = g.antenna_in_world_m.allFinite() && g.cov_m2.allFinite() &&

@@ -2,8 +2,9 @@
 // Sliding-window visual-inertial smoother over keyframe states (pose, velocity, gyro and
 // accel biases) with Ceres: preintegrated IMU factors between consecutive keyframes,
 // reprojection factors of world-frame 3D landmarks (robust loss), optional GPS antenna
-// position factors, and a linearized prior from marginalizing the oldest keyframe
-// (docs/preintegration.md s7). This is the estimation back end of the paper's factor graph
+// position factors, and a linearized prior from marginalizing the oldest keyframe: its prior,
+// IMU and GPS factors and the information its observations add to landmarks that stay in
+// the window (docs/preintegration.md s7). This is the estimation back end of the paper's factor graph
 // (Murali, Chiu et al. ICRA 2017, s III-B): the semantic gate decides upstream which
 // landmarks' observations are passed in.
 //
@@ -44,9 +45,14 @@ struct CameraRig {
 };
 
 /// One observation of a landmark in a keyframe image: distorted pixel coordinates [px].
+/// `usable` is the semantic gate's condition variable c for the landmark as of this keyframe:
+/// the landmark's flag is the one of its newest observation; a landmark whose flag is false
+/// is kept out of triangulation, optimization and outlier removal (its observations are
+/// stored, so it enters the window with all of them when the gate accepts it later).
 struct LandmarkObservation {
   LandmarkId id;
   Eigen::Vector2d pixel = Eigen::Vector2d::Zero();
+  bool usable = true;
 };
 
 /// A GPS antenna position in world ENU [m] with its covariance [m^2] at time t_ns; the lever
@@ -120,8 +126,11 @@ class SlidingWindowSmoother {
   SlidingWindowSmoother& operator=(const SlidingWindowSmoother&) = delete;
 
   /// (Re)starts the window with one keyframe at `initial` and a prior on it with the
-  /// configured initial_prior sigmas. Clears all landmarks and IMU data.
-  void Initialize(const NavState& initial);
+  /// configured initial_prior sigmas. Clears all landmarks and IMU data. `observations` are
+  /// the landmark observations of that first keyframe (e.g. the camera frame taken at the
+  /// initial time); ones that cannot be undistorted or repeat an id are dropped.
+  void Initialize(const NavState& initial,
+                  const std::vector<LandmarkObservation>& observations = {});
 
   /// Adds a keyframe: buffers the IMU, preintegrates from the previous keyframe, predicts the
   /// new state, triangulates new landmarks, optimizes, removes outliers and marginalizes the
@@ -141,6 +150,12 @@ class SlidingWindowSmoother {
   const std::optional<Eigen::Matrix<double, 6, 6>>& latest_pose_covariance() const {
     return latest_pose_covariance_;
   }
+  /// Landmarks observed in the oldest keyframe when the next AddKeyframe will marginalize it
+  /// (the window is full), in id order; empty otherwise. A caller whose gate decisions must
+  /// not change after marginalization freezes these before the call.
+  std::vector<LandmarkId> LandmarksToMarginalize() const;
+  /// Keyframes in the window.
+  int window_size() const { return static_cast<int>(keyframes_.size()); }
   /// Total IMU samples dropped (duplicated/backwards stamps) since Initialize.
   int total_imu_dropped() const { return total_imu_dropped_; }
 
@@ -149,6 +164,7 @@ class SlidingWindowSmoother {
   struct Landmark {
     Eigen::Vector3d p_in_world = Eigen::Vector3d::Zero();
     bool triangulated = false;
+    bool usable = true;  // the gate's c, from the newest observation
   };
   struct ImuSegment {
     Eigen::Vector3d gyro, accel;
@@ -158,6 +174,7 @@ class SlidingWindowSmoother {
   bool BufferImu(const std::vector<ImuSample>& samples, SmootherStepSummary& summary);
   std::vector<ImuSegment> TakeSegments(std::int64_t t0_ns, std::int64_t t1_ns,
                                        SmootherStepSummary& summary);
+  int AddObservations(const std::vector<LandmarkObservation>& observations, Keyframe& kf);
   PreintegratedImu Integrate(const std::vector<ImuSegment>& segments, const Eigen::Vector3d& bg,
                              const Eigen::Vector3d& ba) const;
   void RepropagateIfNeeded();
@@ -175,7 +192,10 @@ class SlidingWindowSmoother {
   std::unique_ptr<ceres::LossFunction> loss_;
   std::deque<std::unique_ptr<Keyframe>> keyframes_;
   std::map<LandmarkId, Landmark> landmarks_;
-  std::unique_ptr<LinearizedPrior> prior_;  // on the oldest keyframe's blocks
+  std::unique_ptr<LinearizedPrior> prior_;  // on prior_blocks_
+  // Parameter blocks of prior_, in its block order: the oldest keyframe's pose, v, bg, ba,
+  // then the poses of keyframes that shared landmarks with marginalized keyframes.
+  std::vector<double*> prior_blocks_;
   std::vector<ImuSample> imu_buffer_;       // accepted samples, increasing stamps
   std::optional<std::int64_t> last_imu_t_ns_;
   int total_imu_dropped_ = 0;

@@ -62,6 +62,10 @@ struct SmootherOptions {
   double gps_max_time_offset_s = 0.005;  // GPS fix vs keyframe time [s]
   Eigen::Vector3d gps_lever_arm_in_body_m = Eigen::Vector3d::Zero();  // antenna [m], body
   InitialPriorOptions initial_prior;
+  // Schur marginalization keeps the information that the marginalized keyframe's
+  // observations add to each landmark seen elsewhere in the window (the landmark eliminated
+  // by nullspace projection, docs/preintegration.md s7); false drops those observations.
+  bool marginalize_landmarks = true;
   // Compute the newest pose's marginal covariance after each solve (ceres::Covariance).
   bool compute_latest_covariance = false;
 
@@ -86,6 +90,7 @@ struct SmootherOptions {
     io("gps_max_time_offset_s", gps_max_time_offset_s, Bounds::NonNegative());
     io("gps_lever_arm_in_body_m", gps_lever_arm_in_body_m);
     io("initial_prior", initial_prior);
+    io("marginalize_landmarks", marginalize_landmarks);
     io("compute_latest_covariance", compute_latest_covariance);
   }
 

@@ -1,0 +1,258 @@
+// `semnav eval RUN [--json]`: trajectory accuracy of a nav run against its drive's ground
+// truth and the gate's precision/recall against the true landmark classes.
+//  - RUN/summary.json names the drive; RUN/trajectory.tum is the estimate.
+//  - ATE without alignment and SE(3)-aligned (Umeyama), rmse/median/p90 (eval/metrics);
+//    RPE over 1 s pose pairs (|t(E)| and angle(E), E = (P_i^-1 P_j)^-1 (G_i^-1 G_j));
+//    KITTI drift over 100..800 m segments; final location error.
+//  - Gate: the true class of a track is the mode of the ground-truth labels (labels0) at its
+//    recorded observations (RUN/track_observations.csv); a track is truly valid when that
+//    class is in the run's valid_classes (RUN/config.yaml). Positive = the gate accepted it:
+//    precision = TP / (TP + FP), recall = TP / (TP + FN) (recall_decided leaves out valid
+//    tracks that ended undecided, i.e. too short to decide). Tracks whose observations all fell on
+//    void ground truth are not scored (counted).
+// Prints a table, or with --json exactly one JSON object; writes RUN/metrics.json (the same
+// object) atomically. `eval` also hosts subcommands (`eval seg`, added elsewhere): the RUN
+// positional is then not used.
+
+#include <array>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <map>
+
+#include <nlohmann/json.hpp>
+
+#include "eval/cli/app.h"
+#include "eval/metrics/trajectory_metrics.h"
+#include "nav/core/errors.h"
+#include "nav/core/file_io.h"
+#include "nav/core/semantic_class.h"
+#include "nav/core/time.h"
+#include "nav/core/trajectory.h"
+#include "nav/odometry/visual_inertial_odometry.h"
+#include "nav/semantic/gate_log.h"
+#include "sim/drive/drive_reader.h"
+
+namespace semnav::cli {
+namespace {
+
+struct EvalArgs {
+  std::string run;
+  bool json = false;
+};
+
+constexpr std::size_t kMaxRunFileBytes = std::size_t{1} << 30;
+
+nlohmann::json StatsJson(const eval::ErrorStats& s) {
+  return {{"count", s.count}, {"rmse", s.rmse}, {"mean", s.mean}, {"median", s.median},
+          {"p90", s.p90}, {"max", s.max}};
+}
+
+// RPE over pose pairs `delta_s` apart (nearest estimate at or after t + delta).
+nlohmann::json RelativeError(const Trajectory& estimate, const Trajectory& truth, double delta_s) {
+  std::vector<double> trans, rot;
+  std::size_t j = 0;
+  const std::int64_t delta_ns = NsFromSeconds(delta_s);
+  for (std::size_t i = 0; i < estimate.size(); ++i) {
+    j = std::max(j, i + 1);
+    while (j < estimate.size() && estimate[j].t_ns < estimate[i].t_ns + delta_ns) ++j;
+    if (j >= estimate.size()) break;
+    const auto gi = PoseAt(truth, estimate[i].t_ns), gj = PoseAt(truth, estimate[j].t_ns);
+    if (!gi || !gj) continue;
+    const Rigid3d p = estimate[i].world_from_body.Inverse() * estimate[j].world_from_body;
+    const Rigid3d g = gi->Inverse() * *gj;
+    const Rigid3d e = p.Inverse() * g;
+    trans.push_back(e.translation.norm());
+    rot.push_back(AngularDistance(e.rotation, Eigen::Quaterniond::Identity()) * 180.0 / M_PI);
+  }
+  return {{"delta_s", delta_s},
+          {"translation_m", StatsJson(eval::ComputeStats(trans))},
+          {"rotation_deg", StatsJson(eval::ComputeStats(rot))}};
+}
+
+nlohmann::json GateMetrics(const std::filesystem::path& run, const sim::Drive& drive) {
+  const std::vector<GateLogRow> rows = ReadGateLog(run / "gate_log.csv");
+  const std::filesystem::path obs_path = run / "track_observations.csv";
+  const std::vector<TrackObservationRecord> records = ParseTrackObservations(
+      ReadFileCapped(obs_path, kMaxRunFileBytes), obs_path.string());
+  const OdometryOptions options =
+      ReadOdometryOptions(ConfigDocument::FromFile(run / "config.yaml"));
+  const std::array<bool, kNumSemanticClasses> valid = options.gate.ValidMask();
+
+  std::map<std::int64_t, std::size_t> frame_of_stamp;
+  for (std::size_t i = 0; i < drive.frames.size(); ++i) frame_of_stamp[drive.frames[i].t_ns] = i;
+  // True label counts per track from the ground truth at its recorded pixels (records are
+  // sorted by frame, so each label image is decoded once).
+  std::map<std::uint64_t, std::array<int, kNumSemanticClasses>> true_counts;
+  std::optional<std::int64_t> loaded_t;
+  Image8 labels;
+  for (const TrackObservationRecord& r : records) {
+    const auto it = frame_of_stamp.find(r.t_ns);
+    if (it == frame_of_stamp.end()) {
+      throw InputError(obs_path.string() + ": observation at t_ns " + std::to_string(r.t_ns) +
+                       " matches no frame of the drive");
+    }
+    if (loaded_t != r.t_ns) {
+      labels = sim::ReadFrameLabels(drive, it->second);
+      loaded_t = r.t_ns;
+    }
+    const int x = static_cast<int>(std::lround(r.pixel.x()));
+    const int y = static_cast<int>(std::lround(r.pixel.y()));
+    auto& counts = true_counts[r.track_id];
+    if (x < 0 || y < 0 || x >= labels.width || y >= labels.height) continue;
+    const int label = labels(x, y);
+    if (label < kNumSemanticClasses) ++counts[label];
+  }
+  std::int64_t tp = 0, fp = 0, fn = 0, tn = 0, unscored = 0, fn_undecided = 0;
+  std::array<std::array<std::int64_t, 3>, kNumSemanticClasses> by_class{};  // accept, reject, undecided
+  for (const GateLogRow& row : rows) {
+    const auto it = true_counts.find(row.id);
+    int best = -1;
+    if (it != true_counts.end()) {
+      for (int c = 0; c < kNumSemanticClasses; ++c) {
+        if (it->second[c] > 0 && (best < 0 || it->second[c] > it->second[best])) best = c;
+      }
+    }
+    if (best < 0) {
+      ++unscored;
+      continue;
+    }
+    const bool accepted = row.verdict.decision == GateDecision::kAccept;
+    const bool truly_valid = valid[best];
+    if (accepted && truly_valid) ++tp;
+    if (accepted && !truly_valid) ++fp;
+    if (!accepted && truly_valid) ++fn;
+    if (!accepted && truly_valid && row.verdict.decision == GateDecision::kUndecided) ++fn_undecided;
+    if (!accepted && !truly_valid) ++tn;
+    by_class[best][static_cast<int>(row.verdict.decision == GateDecision::kAccept ? 0
+                                    : row.verdict.decision == GateDecision::kReject ? 1 : 2)]++;
+  }
+  const auto ratio = [](std::int64_t a, std::int64_t b) {
+    return b > 0 ? nlohmann::json(static_cast<double>(a) / static_cast<double>(b))
+                 : nlohmann::json(nullptr);
+  };
+  nlohmann::json per_class = nlohmann::json::object();
+  for (int c = 0; c < kNumSemanticClasses; ++c) {
+    const auto& n = by_class[c];
+    if (n[0] + n[1] + n[2] == 0) continue;
+    per_class[std::string(Name(kAllSemanticClasses[c]))] = {
+        {"accepted", n[0]}, {"rejected", n[1]}, {"undecided", n[2]}};
+  }
+  return {{"tracks", rows.size()},       {"scored", tp + fp + fn + tn},
+          {"unscored", unscored},        {"true_positive", tp},
+          {"false_positive", fp},        {"false_negative", fn},
+          {"true_negative", tn},         {"precision", ratio(tp, tp + fp)},
+          {"recall", ratio(tp, tp + fn)},
+          {"recall_decided", ratio(tp, tp + fn - fn_undecided)},
+          {"false_negative_undecided", fn_undecided},
+          {"invalid_rejection_rate", ratio(tn, tn + fp)},
+          {"by_true_class", per_class}};
+}
+
+void RunEval(const EvalArgs& args, const Context& context) {
+  context.RejectOverrides("eval");
+  const std::filesystem::path run(args.run);
+  const std::filesystem::path summary_path = run / "summary.json";
+  nlohmann::json summary;
+  try {
+    summary = nlohmann::json::parse(ReadFileCapped(summary_path, kMaxRunFileBytes));
+  } catch (const nlohmann::json::exception& e) {
+    throw InputError(summary_path.string() + ": " + e.what());
+  }
+  if (!summary.contains("drive") || !summary["drive"].is_string()) {
+    throw InputError(summary_path.string() + ": no \"drive\" string (not a nav run?)");
+  }
+  const sim::Drive drive = sim::ReadDrive(summary["drive"].get<std::string>());
+  if (drive.truth.empty()) throw InputError(drive.root.string() + ": the drive has no ground truth");
+  const std::filesystem::path tum_path = run / "trajectory.tum";
+  const Trajectory estimate =
+      ParseTum(ReadFileCapped(tum_path, kMaxRunFileBytes), tum_path.string());
+  const Trajectory truth = PosesOf(drive.truth);
+  if (estimate.empty()) throw InputError(tum_path.string() + ": empty trajectory");
+
+  const eval::AbsoluteError ate = eval::ComputeAbsoluteError(estimate, truth, eval::AlignMode::kNone);
+  const eval::AbsoluteError ate_aligned =
+      eval::ComputeAbsoluteError(estimate, truth, eval::AlignMode::kSe3);
+  const eval::DriftResult drift = eval::ComputeKittiDrift(estimate, truth);
+  const double final_error = eval::FinalLocationError(estimate, truth);
+  Trajectory truth_span;
+  for (const StampedPose& p : truth) {
+    if (p.t_ns >= estimate.front().t_ns && p.t_ns <= estimate.back().t_ns) truth_span.push_back(p);
+  }
+  nlohmann::json out;
+  out["run"] = std::filesystem::absolute(run).lexically_normal().string();
+  out["drive"] = drive.root.string();
+  out["status"] = summary.value("status", "");
+  out["gate_policy"] = summary.value("gate_policy", "");
+  out["noise_name"] = summary.value("noise_name", "");
+  out["poses"] = estimate.size();
+  out["path_length_m"] = eval::PathLength(truth_span);
+  out["ate_rmse_m"] = ate.translation_m.rmse;
+  out["ate_median_m"] = ate.translation_m.median;
+  out["ate_p90_m"] = ate.translation_m.p90;
+  out["ate_aligned_rmse_m"] = ate_aligned.translation_m.rmse;
+  out["ate_aligned_median_m"] = ate_aligned.translation_m.median;
+  out["ate_aligned_p90_m"] = ate_aligned.translation_m.p90;
+  out["ate"] = {{"translation_m", StatsJson(ate.translation_m)},
+                {"rotation_deg", StatsJson(ate.rotation_deg)},
+                {"unmatched", ate.unmatched}};
+  out["ate_aligned"] = {{"translation_m", StatsJson(ate_aligned.translation_m)},
+                        {"rotation_deg", StatsJson(ate_aligned.rotation_deg)}};
+  out["rpe"] = RelativeError(estimate, truth, 1.0);
+  out["drift_pct"] = drift.segments > 0 ? nlohmann::json(drift.translation_pct) : nlohmann::json(nullptr);
+  out["drift_deg_per_m"] =
+      drift.segments > 0 ? nlohmann::json(drift.rotation_deg_per_m) : nlohmann::json(nullptr);
+  out["drift_segments"] = drift.segments;
+  out["final_error_m"] = final_error >= 0 ? nlohmann::json(final_error) : nlohmann::json(nullptr);
+  out["gate"] = GateMetrics(run, drive);
+  WriteFileAtomic(run / "metrics.json", out.dump(2) + "\n");
+
+  if (args.json) {
+    std::cout << out.dump() << "\n";
+    return;
+  }
+  const auto num = [](const nlohmann::json& j, const char* fmt) {
+    if (!j.is_number()) return std::string("n/a");
+    char buffer[64];
+    std::snprintf(buffer, sizeof buffer, fmt, j.get<double>());
+    return std::string(buffer);
+  };
+  std::cout << "run     " << out["run"].get<std::string>() << " (" << out["status"].get<std::string>()
+            << ", gate " << out["gate_policy"].get<std::string>() << ", noise "
+            << out["noise_name"].get<std::string>() << ")\n"
+            << "path    " << num(out["path_length_m"], "%.1f") << " m, " << estimate.size() << " poses\n"
+            << "ATE     rmse " << num(out["ate_rmse_m"], "%.3f") << " m, median "
+            << num(out["ate_median_m"], "%.3f") << " m, p90 " << num(out["ate_p90_m"], "%.3f") << " m\n"
+            << "ATE se3 rmse " << num(out["ate_aligned_rmse_m"], "%.3f") << " m, median "
+            << num(out["ate_aligned_median_m"], "%.3f") << " m, p90 "
+            << num(out["ate_aligned_p90_m"], "%.3f") << " m\n"
+            << "RPE 1s  rmse " << num(out["rpe"]["translation_m"]["rmse"], "%.3f") << " m, "
+            << num(out["rpe"]["rotation_deg"]["rmse"], "%.3f") << " deg\n"
+            << "drift   " << num(out["drift_pct"], "%.2f") << " %, "
+            << num(out["drift_deg_per_m"], "%.4f") << " deg/m (" << drift.segments << " segments)\n"
+            << "final   " << num(out["final_error_m"], "%.3f") << " m\n"
+            << "gate    precision " << num(out["gate"]["precision"], "%.3f") << ", recall "
+            << num(out["gate"]["recall"], "%.3f") << " (decided "
+            << num(out["gate"]["recall_decided"], "%.3f") << "), invalid rejected "
+            << num(out["gate"]["invalid_rejection_rate"], "%.3f") << " ("
+            << out["gate"]["scored"].get<std::int64_t>() << " tracks scored)\n";
+}
+
+}  // namespace
+
+CLI::App* RegisterEvalCommand(CLI::App& app, Context& context) {
+  EvalArgs& a = context.Hold<EvalArgs>();
+  CLI::App* eval = AddCommand(app, "eval", "Evaluate a run against ground truth");
+  eval->require_subcommand(0, 1);
+  eval->add_option("run", a.run, "Run folder (of semnav nav)");
+  eval->add_flag("--json", a.json, "Print one JSON object");
+  eval->callback([eval, &a, &context] {
+    if (!eval->get_subcommands().empty()) return;  // e.g. `eval seg` ran
+    if (a.run.empty()) throw InputError("eval: give a RUN folder or a subcommand (seg, resection)");
+    RunEval(a, context);
+  });
+  return eval;
+}
+
+}  // namespace semnav::cli

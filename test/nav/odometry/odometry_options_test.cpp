@@ -1,0 +1,73 @@
+// Options of the odometry pipeline: the shipped preset reads, round-trips through the
+// effective config, and bad input names the file and key.
+
+#include "nav/odometry/odometry_options.h"
+
+#include <catch2/catch.hpp>
+
+#include "test/support/process.h"
+
+namespace semnav {
+namespace {
+
+TEST_CASE("OdometryOptions: the shipped preset reads and equals the defaults' structure",
+          "[odometry][options]") {
+  const OdometryOptions o =
+      LoadOdometryOptions(test::SourceDir() / "configs/odometry/default.yaml");
+  CHECK(o.gate.policy == GatePolicy::kMode);
+  CHECK(o.gate.perspective == GatePerspective::kTracking);
+  CHECK(o.estimation.window_size == 10);
+  CHECK(o.tracking.orb.num_features == 2000);
+  // The bayes confusion matrix is given (a Vehicle row with weight on Vehicle).
+  CHECK(o.gate.bayes.confusion.row[LabelIndex(SemanticClass::kVehicle)]
+            .weight[LabelIndex(SemanticClass::kVehicle)] > 0.8);
+}
+
+TEST_CASE("OdometryOptions: the effective config reloads to the same text", "[odometry][options]") {
+  OdometryOptions o;
+  o.gate.policy = GatePolicy::kBayes;
+  o.initialization.position_offset_m = Eigen::Vector3d(0.5, -0.25, 0.125);
+  const std::string yaml = EffectiveConfigYaml(o);
+  const OdometryOptions back = ReadOdometryOptions(ConfigDocument::FromString(yaml, "effective"));
+  CHECK(EffectiveConfigYaml(back) == yaml);
+  CHECK(back.gate.policy == GatePolicy::kBayes);
+}
+
+TEST_CASE("OdometryOptions: unknown keys and classes are reported with their place",
+          "[odometry][options]") {
+  CHECK_THROWS_WITH(ReadOdometryOptions(ConfigDocument::FromString("gate:\n  policy: maybe\n", "x.yaml")),
+                    Catch::Contains("x.yaml:2") && Catch::Contains("gate.policy"));
+  CHECK_THROWS_WITH(
+      ReadOdometryOptions(ConfigDocument::FromString("gate:\n  valid_classes: [Buildin]\n", "x.yaml")),
+      Catch::Contains("x.yaml:2") && Catch::Contains("Buildin"));
+  CHECK_THROWS_WITH(ReadOdometryOptions(ConfigDocument::FromString("estimaton: {}\n", "x.yaml")),
+                    Catch::Contains("estimaton"));
+  // Cross-field rules of the sub-options run too.
+  CHECK_THROWS_WITH(ReadOdometryOptions(ConfigDocument::FromString(
+                        "estimation:\n  min_depth_m: 10\n  max_depth_m: 5\n", "x.yaml")),
+                    Catch::Contains("estimation"));
+}
+
+TEST_CASE("InitialStateFrom: applies the configured offsets and zeroes the biases",
+          "[odometry][options]") {
+  NavState ref;
+  ref.t_ns = 5;
+  ref.world_from_body.translation = Eigen::Vector3d(1, 2, 3);
+  ref.v_in_world_m_s = Eigen::Vector3d(4, 0, 0);
+  ref.gyro_bias_rad_s = Eigen::Vector3d(0.01, 0, 0);
+  OdometryInitializationOptions o;
+  o.position_offset_m = Eigen::Vector3d(0.5, 0, 0);
+  o.rotation_offset_rad = Eigen::Vector3d(0, 0, 0.1);
+  o.velocity_offset_m_s = Eigen::Vector3d(0, 1, 0);
+  const NavState s = InitialStateFrom(ref, o);
+  CHECK(s.t_ns == 5);
+  CHECK((s.world_from_body.translation - Eigen::Vector3d(1.5, 2, 3)).norm() < 1e-12);
+  CHECK(std::abs(AngularDistance(s.world_from_body.rotation, ref.world_from_body.rotation) - 0.1) < 1e-12);
+  CHECK((s.v_in_world_m_s - Eigen::Vector3d(4, 1, 0)).norm() < 1e-12);
+  CHECK(s.gyro_bias_rad_s.isZero());
+  o.zero_biases = false;
+  CHECK(InitialStateFrom(ref, o).gyro_bias_rad_s.x() == 0.01);
+}
+
+}  // namespace
+}  // namespace semnav
