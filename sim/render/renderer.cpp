@@ -108,6 +108,22 @@ void ToColumnMajor3x4(const Eigen::Affine3d& t, float* xfm) {
   }
 }
 
+// Lane k of a shadow packet: a ray from `org` along the unit sun direction `dir` to infinity.
+void SetShadowLane(RTCRay16& shadow, int k, const Eigen::Vector3f& org, const Eigen::Vector3f& dir) {
+  shadow.org_x[k] = org.x();
+  shadow.org_y[k] = org.y();
+  shadow.org_z[k] = org.z();
+  shadow.dir_x[k] = dir.x();
+  shadow.dir_y[k] = dir.y();
+  shadow.dir_z[k] = dir.z();
+  shadow.tnear[k] = 0.0f;
+  shadow.tfar[k] = std::numeric_limits<float>::infinity();
+  shadow.time[k] = 0.0f;
+  shadow.mask[k] = 0xFFFFFFFFu;
+  shadow.id[k] = static_cast<unsigned>(k);
+  shadow.flags[k] = 0;
+}
+
 }  // namespace
 
 struct Renderer::Impl {
@@ -534,18 +550,7 @@ struct Renderer::Impl {
       if (sky.sun_up() && sp[k].normal.dot(L) > 0.0f && sp[k].geometric_normal.dot(L) > 0.0f) {
         const float t = p.rh.ray.tfar[k];
         const Eigen::Vector3f org = sp[k].position + (2e-3f + 2e-5f * t) * sp[k].geometric_normal;
-        shadow.org_x[k] = org.x();
-        shadow.org_y[k] = org.y();
-        shadow.org_z[k] = org.z();
-        shadow.dir_x[k] = L.x();
-        shadow.dir_y[k] = L.y();
-        shadow.dir_z[k] = L.z();
-        shadow.tnear[k] = 0.0f;
-        shadow.tfar[k] = std::numeric_limits<float>::infinity();
-        shadow.time[k] = 0.0f;
-        shadow.mask[k] = 0xFFFFFFFFu;
-        shadow.id[k] = static_cast<unsigned>(k);
-        shadow.flags[k] = 0;
+        SetShadowLane(shadow, k, org, L);
         shadow_valid[k] = -1;
         any_shadow = true;
       }
@@ -755,18 +760,10 @@ TraversalResult Renderer::TraceOnly(const Rigid3d& world_from_cam, double time_s
               if (!sun || (spp > 1 && s == 0)) continue;
               // Origin pulled back along the ray instead of along the (unlooked-up) normal.
               const float t = p.rh.ray.tfar[k] * (1.0f - 1e-4f);
-              shadow.org_x[k] = p.rh.ray.org_x[k] + t * p.rh.ray.dir_x[k];
-              shadow.org_y[k] = p.rh.ray.org_y[k] + t * p.rh.ray.dir_y[k];
-              shadow.org_z[k] = p.rh.ray.org_z[k] + t * p.rh.ray.dir_z[k];
-              shadow.dir_x[k] = L.x();
-              shadow.dir_y[k] = L.y();
-              shadow.dir_z[k] = L.z();
-              shadow.tnear[k] = 0.0f;
-              shadow.tfar[k] = std::numeric_limits<float>::infinity();
-              shadow.time[k] = 0.0f;
-              shadow.mask[k] = 0xFFFFFFFFu;
-              shadow.id[k] = static_cast<unsigned>(k);
-              shadow.flags[k] = 0;
+              const Eigen::Vector3f org(p.rh.ray.org_x[k] + t * p.rh.ray.dir_x[k],
+                                        p.rh.ray.org_y[k] + t * p.rh.ray.dir_y[k],
+                                        p.rh.ray.org_z[k] + t * p.rh.ray.dir_z[k]);
+              SetShadowLane(shadow, k, org, L);
               shadow_valid[k] = -1;
               any = true;
             }
