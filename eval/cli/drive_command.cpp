@@ -23,6 +23,25 @@ std::atomic<bool> g_stop_requested{false};
 
 extern "C" void OnStopSignal(int) { g_stop_requested.store(true); }
 
+// SIGINT and SIGTERM request a stop while an instance lives; the previous handlers return
+// with it (also when the drive throws).
+class StopSignals {
+ public:
+  StopSignals()
+      : previous_int_(std::signal(SIGINT, OnStopSignal)),
+        previous_term_(std::signal(SIGTERM, OnStopSignal)) {}
+  ~StopSignals() {
+    std::signal(SIGINT, previous_int_);
+    std::signal(SIGTERM, previous_term_);
+  }
+  StopSignals(const StopSignals&) = delete;
+  StopSignals& operator=(const StopSignals&) = delete;
+
+ private:
+  void (*previous_int_)(int);
+  void (*previous_term_)(int);
+};
+
 struct DriveArgs {
   std::string config, output;
   bool resume = false, export_labels = false, json = false;
@@ -48,19 +67,11 @@ void RunDrive(const DriveArgs& args, Context& context) {
   run.stop = &g_stop_requested;
   run.on_frame = [&progress](std::int64_t done, std::int64_t) { progress.Update(done); };
   run.versions = Versions();
-  g_stop_requested.store(false);
-  const auto previous_int = std::signal(SIGINT, OnStopSignal);
-  const auto previous_term = std::signal(SIGTERM, OnStopSignal);
-  sim::DriveResult result;
-  try {
-    result = sim::GenerateDrive(setup, args.output, run);
-  } catch (...) {
-    std::signal(SIGINT, previous_int);
-    std::signal(SIGTERM, previous_term);
-    throw;
-  }
-  std::signal(SIGINT, previous_int);
-  std::signal(SIGTERM, previous_term);
+  const sim::DriveResult result = [&] {
+    g_stop_requested.store(false);
+    const StopSignals signals;
+    return sim::GenerateDrive(setup, args.output, run);
+  }();
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (!result.complete) {
     std::cerr << "semnav: interrupted after " << result.frames_kept + result.frames_rendered << " of "
