@@ -105,6 +105,7 @@ struct VisualInertialOdometry::Impl {
   FeatureTracker tracker;
   GateLedger<TrackId> ledger;
   SlidingWindowSmoother smoother;
+  KeyframeHook keyframe_hook;
 
   bool started = false;                 // the smoother was initialized
   NavState keyframe_state;              // newest keyframe's estimate
@@ -269,6 +270,14 @@ std::optional<OdometryFrame> VisualInertialOdometry::Impl::OnFrame(const CameraF
     input.imu = std::move(pending);
     pending.clear();
     input.observations = observations();
+    if (keyframe_hook) {
+      const PreintegratedImu pim =
+          IntegrateHold(history, keyframe_state.t_ns, frame.t_ns, options.estimation.imu,
+                        keyframe_state.gyro_bias_rad_s, keyframe_state.accel_bias_m_s2);
+      NavState predicted = pim.Predict(keyframe_state, gravity);
+      predicted.t_ns = frame.t_ns;
+      keyframe_hook(KeyframeContext{frame, tracking, predicted}, input);
+    }
     const SmootherStepSummary step = smoother.AddKeyframe(input);
     count_step(step);
     if (step.status != SmootherStatus::kRejectedKeyframe &&
@@ -308,6 +317,10 @@ VisualInertialOdometry::VisualInertialOdometry(const OdometryOptions& options,
 VisualInertialOdometry::~VisualInertialOdometry() = default;
 
 const OdometryOptions& VisualInertialOdometry::options() const { return impl_->options; }
+
+void VisualInertialOdometry::SetKeyframeHook(KeyframeHook hook) {
+  impl_->keyframe_hook = std::move(hook);
+}
 
 std::optional<OdometryFrame> VisualInertialOdometry::AddEvent(const SensorEvent& event) {
   if (const auto* imu = std::get_if<ImuSample>(&event)) return impl_->OnImu(*imu);

@@ -24,6 +24,7 @@
 // tracker is per point, Ceres uses estimation.num_threads, 1 by default); timings aside.
 
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <string>
@@ -110,6 +111,21 @@ struct OdometryResult {
   Trajectory Poses() const;
 };
 
+/// What a keyframe hook sees at a keyframe, right before the smoother step: the camera frame,
+/// the tracker's result for it (observations with labels, histograms and ORB descriptors) and
+/// the state predicted at the frame's stamp by the preintegrated IMU from the newest keyframe.
+struct KeyframeContext {
+  const CameraFrame& frame;
+  const TrackingResult& tracking;
+  const NavState& predicted;
+};
+
+/// Called at every keyframe after the odometry filled `input` (stamp, IMU, gated track
+/// observations) and before SlidingWindowSmoother::AddKeyframe: the mapping pipeline adds GPS
+/// fixes, GPS-denied navigation adds observations of map landmarks. It may add to `input` but
+/// should not remove what odometry put there. Not called for the initial keyframe.
+using KeyframeHook = std::function<void(const KeyframeContext& context, KeyframeInput& input)>;
+
 class VisualInertialOdometry {
  public:
   /// `initial` is the state at initial.t_ns (build it with InitialStateFrom); gravity in
@@ -131,6 +147,9 @@ class VisualInertialOdometry {
   OdometryResult Result() const;
 
   const OdometryOptions& options() const;
+
+  /// Installs (or, with an empty function, removes) the keyframe hook.
+  void SetKeyframeHook(KeyframeHook hook);
 
  private:
   struct Impl;
