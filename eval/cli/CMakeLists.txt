@@ -1,6 +1,6 @@
 semnav_module(eval/cli LAYER eval
   SOURCES app.cpp stub_commands.cpp doctor_command.cpp export_command.cpp scene_make_command.cpp scene_info_command.cpp
-          render_command.cpp bench_command.cpp map_info_command.cpp drive_command.cpp progress.cpp
+          render_command.cpp bench_command.cpp bench_nav_command.cpp drive_stream.cpp map_info_command.cpp drive_command.cpp progress.cpp
           nav_command.cpp eval_command.cpp eval_seg_command.cpp
   DEPS nav/core eval/doctor sim/scene sim/drive scenes sim/render nav/mapping
        nav/odometry eval/metrics sim/segmentation

@@ -64,6 +64,8 @@ void RegisterDriveCommand(CLI::App& app, Context& context);
 /// `render` (render_command.cpp) and `bench` (bench_command.cpp).
 void RegisterRenderCommand(CLI::App& app, Context& context);
 void RegisterBenchCommand(CLI::App& app, Context& context);
+/// `bench tracking` and `bench estimator` (bench_nav_command.cpp), added to `bench`.
+void RegisterBenchNavCommands(CLI::App& bench, Context& context);
 /// `nav` (nav_command.cpp): odometry on a drive.
 void RegisterNavCommand(CLI::App& app, Context& context);
 /// `eval` (eval_command.cpp): a run's metrics against truth. Returns the command so that

@@ -7,7 +7,7 @@
 // settings on every measured frame (issue 4, "frames carry what a feature tracker needs") and
 // reports keypoints per frame and the fewest keypoints any frame has in a quadrant below the
 // horizon (the lower half of the image), outside the timed stages.
-// `bench tracking` and `bench estimator` are not implemented yet (exit 3).
+// `bench tracking` and `bench estimator` are in bench_nav_command.cpp.
 
 #include <algorithm>
 #include <chrono>
@@ -35,7 +35,7 @@ namespace {
 using Clock = std::chrono::steady_clock;
 
 struct BenchArgs {
-  std::string target, input, write_frames;
+  std::string input, write_frames;
   std::string camera;  // render config (render)
   int frames = 60;
   bool json = false;
@@ -273,20 +273,17 @@ void BenchRender(const BenchArgs& a, const Context& context) {
 
 void RegisterBenchCommand(CLI::App& app, Context& context) {
   BenchArgs* a = &context.Hold<BenchArgs>();
-  CLI::App* cmd = AddCommand(app, "bench", "Benchmark a stage");
-  cmd->add_option("target", a->target, "render | tracking | estimator")
-      ->required()
-      ->check(CLI::IsMember({"render", "tracking", "estimator"}));
-  cmd->add_option("input", a->input, "Scene (render; default: built-in test street) or drive");
+  CLI::App* bench = AddCommand(app, "bench", "Benchmark a stage: render | tracking | estimator");
+  bench->require_subcommand(1);
+  CLI::App* cmd = AddCommand(*bench, "render", "Renderer throughput along a scene's route");
+  cmd->add_option("scene", a->input, "Scene (default: the built-in test street)");
   cmd->add_option("--frames", a->frames, "Frames to measure")->check(CLI::Range(1, 1000000));
-  cmd->add_option("--write-frames", a->write_frames, "Also write the rendered frames here (render)");
-  cmd->add_option("--camera", a->camera, "Render/camera config (YAML, configs/cameras/; render)");
-  cmd->add_flag("--orb", a->orb, "Count OpenCV ORB keypoints on the rendered frames (render)");
+  cmd->add_option("--write-frames", a->write_frames, "Also write the rendered frames here");
+  cmd->add_option("--camera", a->camera, "Render config (YAML, configs/cameras/)");
+  cmd->add_flag("--orb", a->orb, "Count OpenCV ORB keypoints on the rendered frames");
   cmd->add_flag("--json", a->json, "Print one JSON object");
-  cmd->callback([a, &context] {
-    if (a->target != "render") throw InternalError("'bench " + a->target + "' is not implemented yet");
-    BenchRender(*a, context);
-  });
+  cmd->callback([a, &context] { BenchRender(*a, context); });
+  RegisterBenchNavCommands(*bench, context);
 }
 
 }  // namespace semnav::cli

@@ -206,6 +206,7 @@ std::optional<OdometryFrame> VisualInertialOdometry::Impl::OnFrame(const CameraF
   out.frame_index = tracking.frame_index;
   out.is_keyframe = tracking.is_keyframe || !started;
   out.tracking_status = tracking.status;
+  out.tracking_timings = tracking.timings;
   out.num_observations = static_cast<int>(tracking.observations.size());
   for (const FeatureObservation& o : tracking.observations) {
     if (ledger.Update(o.track_id, o.label_counts).Usable()) ++out.num_usable;

@@ -54,6 +54,7 @@ struct OdometryFrame {
   int num_usable = 0;             // of them, with c = true [-]
   int num_landmarks_used = 0;     // landmarks in the smoother's solve (keyframes) [-]
   double frontend_ms = 0.0;       // tracker + gate, wall clock [ms]
+  TrackingTimings tracking_timings;  // the tracker's stages, wall clock [ms]
   double estimator_ms = 0.0;      // smoother step or IMU propagation, wall clock [ms]
 };
 

@@ -128,6 +128,51 @@ TEST_CASE("VisualInertialOdometry: every feature gated out is IMU-only propagati
   CHECK(MaxPositionError(r, d) < kImuOnlyMaxErrorM);
 }
 
+// The keyframe hook sees every keyframe after the initial one, with the IMU prediction at the
+// frame's stamp, and what it adds reaches the smoother: GPS fixes at the truth pull an
+// IMU-only run with a wrong initial velocity back, which it does not do without them.
+TEST_CASE("VisualInertialOdometry: the keyframe hook adds measurements to keyframes",
+          "[odometry]") {
+  const SyntheticDrive& d = StaticDrive();
+  const std::vector<SensorEvent> sky =
+      Relabelled(d, [](std::uint8_t) { return LabelIndex(SemanticClass::kSky); });
+  NavState initial = d.truth.front();
+  initial.v_in_world_m_s += Eigen::Vector3d(0.5, -0.5, 0.0);  // [m/s]: ~2.8 m off after 4 s
+  std::map<std::int64_t, Eigen::Vector3d> truth;
+  for (const NavState& s : d.truth) truth[s.t_ns] = s.world_from_body.translation;
+
+  const auto run = [&](bool with_gps, int& calls) {
+    VisualInertialOdometry vio(TestOptions(GatePolicy::kMode), d.rig, d.gravity, initial);
+    calls = 0;
+    vio.SetKeyframeHook([&](const KeyframeContext& c, KeyframeInput& input) {
+      ++calls;
+      CHECK(c.predicted.t_ns == c.frame.t_ns);
+      CHECK(input.t_ns == c.frame.t_ns);
+      CHECK(c.tracking.t_ns == c.frame.t_ns);
+      if (with_gps) {
+        GpsPositionMeasurement fix;
+        fix.t_ns = c.frame.t_ns;
+        fix.antenna_in_world_m = truth.at(c.frame.t_ns);
+        fix.cov_m2 = 0.01 * Eigen::Matrix3d::Identity();  // 10 cm sigma
+        input.gps.push_back(fix);
+      }
+    });
+    for (const SensorEvent& e : sky) vio.AddEvent(e);
+    return vio.Result();
+  };
+  int calls_without = 0, calls_with = 0;
+  const OdometryResult without = run(false, calls_without);
+  const OdometryResult with = run(true, calls_with);
+  CHECK(calls_without == without.counters.keyframes - 1);
+  CHECK(calls_with == with.counters.keyframes - 1);
+  CHECK(calls_with >= 4);
+  const auto final_error = [&](const OdometryResult& r) {
+    return (r.frames.back().state.world_from_body.translation - truth.at(r.frames.back().state.t_ns)).norm();
+  };
+  CHECK(final_error(without) > 2.0);
+  CHECK(final_error(with) < 0.5);
+}
+
 TEST_CASE("VisualInertialOdometry: the mode gate rejects the tracks on a moving vehicle",
           "[odometry][gate]") {
   const SyntheticDrive& d = VehicleDrive();

@@ -1,0 +1,159 @@
+// `semnav bench tracking|estimator DRIVE [--frames N] [--config ODOM.yaml] [--gate P]
+// [--noise N.yaml --seed S] [--json]`: per-frame latency of the odometry pipeline (tracker +
+// semantic gate = frontend; sliding-window smoother step or IMU propagation = estimator) on
+// the first N frames of a drive (default 400 = 20 s at 20 Hz; all frames with --frames 0).
+// Both targets run the whole pipeline, as `semnav nav` does, since the estimator needs the
+// tracks; `tracking` reports the frontend's stages, `estimator` the smoother's. Figures are
+// medians and 90th percentiles over frames of wall time, and of process CPU time (all
+// threads), compared with the latency limit of issue 6: frontend + estimator <= 25 ms per
+// 640x480 frame, i.e. 2x real time at 20 Hz on 2 cores. Frame reading and label noise are
+// outside the timed step.
+
+#include <chrono>
+#include <iomanip>
+#include <iostream>
+#include <optional>
+
+#include <nlohmann/json.hpp>
+
+#include "eval/cli/app.h"
+#include "eval/cli/drive_stream.h"
+#include "eval/cli/progress.h"
+#include "eval/metrics/trajectory_metrics.h"
+#include "nav/core/config.h"
+#include "nav/odometry/visual_inertial_odometry.h"
+
+namespace semnav::cli {
+namespace {
+
+constexpr double kLatencyLimitMs = 25.0;  // issue 6: per frame, frontend + estimator
+constexpr std::int64_t kDefaultFrames = 400;
+
+struct BenchNavArgs {
+  std::string target, drive, config, gate, noise;
+  std::int64_t frames = kDefaultFrames;
+  std::uint64_t seed = 0;
+  bool json = false;
+};
+
+nlohmann::json Stats(const std::vector<double>& v) {
+  if (v.empty()) return {{"count", 0}};
+  return {{"count", v.size()}, {"median_ms", eval::Percentile(v, 50)}, {"p90_ms", eval::Percentile(v, 90)},
+          {"max_ms", eval::Percentile(v, 100)}};
+}
+
+void BenchNav(const BenchNavArgs& a, const Context& context) {
+  ConfigDocument doc = a.config.empty() ? ConfigDocument::Empty() : ConfigDocument::FromFile(a.config);
+  doc.ApplyOverrides(context.Overrides());
+  OdometryOptions options = ReadOdometryOptions(doc);
+  if (!a.gate.empty()) {
+    for (const auto& entry : EnumNames(GatePolicy{})) {
+      if (entry.name == a.gate) options.gate.policy = entry.value;
+    }
+  }
+  options.Validate();
+  std::optional<sim::SegmentationNoise> noise;
+  if (!a.noise.empty()) {
+    noise.emplace(ReadOptions<sim::SegmentationNoiseOptions>(ConfigDocument::FromFile(a.noise)), a.seed);
+  }
+  const NavDrive input = LoadNavDrive(std::filesystem::absolute(a.drive).lexically_normal());
+  const CameraRig rig{input.drive.camera.camera, input.drive.camera.body_from_cam};
+  VisualInertialOdometry vio(options, rig, input.gravity_in_world_m_s2,
+                             InitialStateFrom(input.reference, options.initialization));
+
+  std::vector<double> step_ms, step_cpu_ms, frontend_ms, estimator_ms, keyframe_ms, detect_ms,
+      track_ms, reject_ms, gate_ms;
+  const auto start = std::chrono::steady_clock::now();
+  StreamDrive(input.drive, noise, context.global.quiet, a.frames > 0 ? a.frames : -1,
+              [&](SensorEvent event) {
+                const bool is_frame = std::holds_alternative<CameraFrame>(event);
+                const double cpu0 = ProcessCpuSeconds();
+                const std::optional<OdometryFrame> f = vio.AddEvent(event);
+                const double cpu_ms = 1e3 * (ProcessCpuSeconds() - cpu0);
+                if (!is_frame || !f) return;
+                step_ms.push_back(f->frontend_ms + f->estimator_ms);
+                step_cpu_ms.push_back(cpu_ms);
+                frontend_ms.push_back(f->frontend_ms);
+                estimator_ms.push_back(f->estimator_ms);
+                if (f->is_keyframe) keyframe_ms.push_back(f->estimator_ms);
+                detect_ms.push_back(f->tracking_timings.detect_ms);
+                track_ms.push_back(f->tracking_timings.track_ms);
+                reject_ms.push_back(f->tracking_timings.reject_ms);
+                gate_ms.push_back(f->frontend_ms - f->tracking_timings.total_ms);
+              });
+  const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  if (step_ms.empty()) throw InputError(a.drive + ": no camera frame was processed");
+
+  const double median = eval::Percentile(step_ms, 50), p90 = eval::Percentile(step_ms, 90);
+  const double cpu_median = eval::Percentile(step_cpu_ms, 50);
+  nlohmann::json out;
+  out["target"] = a.target;
+  out["drive"] = input.drive.root.string();
+  out["width"] = rig.camera.width;
+  out["height"] = rig.camera.height;
+  out["frames"] = step_ms.size();
+  out["keyframes"] = keyframe_ms.size();
+  out["median_ms"] = median;
+  out["p90_ms"] = p90;
+  out["cpu_median_ms"] = cpu_median;
+  out["cpu_p90_ms"] = eval::Percentile(step_cpu_ms, 90);
+  out["limit_ms"] = kLatencyLimitMs;
+  out["ratio_to_limit"] = median / kLatencyLimitMs;
+  out["ratio_cpu_to_limit"] = cpu_median / kLatencyLimitMs;
+  out["frontend"] = Stats(frontend_ms);
+  out["estimator"] = Stats(estimator_ms);
+  out["estimator_keyframes"] = Stats(keyframe_ms);
+  out["tracking_stages"] = {{"detect", Stats(detect_ms)}, {"track", Stats(track_ms)},
+                            {"reject", Stats(reject_ms)}, {"gate", Stats(gate_ms)}};
+  out["wall_s_including_io"] = wall_s;
+  if (a.json) {
+    std::cout << out.dump(2) << "\n";
+    return;
+  }
+  const auto line = [](const char* name, const std::vector<double>& v) {
+    std::cout << "  " << std::left << std::setw(22) << name << std::right << std::setw(8)
+              << eval::Percentile(v, 50) << std::setw(9) << eval::Percentile(v, 90) << "\n";
+  };
+  std::cout << std::fixed << std::setprecision(2) << "bench " << a.target << ": " << out["drive"].get<std::string>()
+            << ", " << rig.camera.width << "x" << rig.camera.height << ", " << step_ms.size() << " frames, "
+            << keyframe_ms.size() << " keyframes\n"
+            << "  per-frame step: median " << median << " ms, p90 " << p90 << " ms (ratio to the "
+            << kLatencyLimitMs << " ms limit " << median / kLatencyLimitMs << "); CPU median "
+            << cpu_median << " ms (ratio " << cpu_median / kLatencyLimitMs << ")\n"
+            << "  stage [ms]             median      p90\n";
+  if (a.target == "tracking") {
+    line("frontend", frontend_ms);
+    line("  detect", detect_ms);
+    line("  track", track_ms);
+    line("  reject", reject_ms);
+    line("  gate", gate_ms);
+  } else {
+    line("estimator", estimator_ms);
+    line("  keyframes", keyframe_ms);
+    line("frontend", frontend_ms);
+  }
+}
+
+}  // namespace
+
+void RegisterBenchNavCommands(CLI::App& bench, Context& context) {
+  for (const char* target : {"tracking", "estimator"}) {
+    BenchNavArgs* a = &context.Hold<BenchNavArgs>();
+    a->target = target;
+    CLI::App* cmd = AddCommand(bench, target,
+                               std::string("Per-frame latency of the odometry pipeline, ") +
+                                   (a->target == "tracking" ? "frontend stages" : "estimator steps"));
+    cmd->add_option("drive", a->drive, "Drive folder")->required();
+    cmd->add_option("--frames", a->frames, "Frames from the start (0 = all; default 400)")
+        ->check(CLI::Range(std::int64_t{0}, std::int64_t{100000000}));
+    cmd->add_option("--config", a->config, "Odometry config (configs/odometry/default.yaml); none = defaults");
+    cmd->add_option("--gate", a->gate, "off | mode | bayes (overrides gate.policy)")
+        ->check(CLI::IsMember({"off", "mode", "bayes"}));
+    cmd->add_option("--noise", a->noise, "Segmentation noise config; none = perfect labels");
+    cmd->add_option("--seed", a->seed, "Noise seed");
+    cmd->add_flag("--json", a->json, "Print one JSON object");
+    cmd->callback([a, &context] { BenchNav(*a, context); });
+  }
+}
+
+}  // namespace semnav::cli

@@ -1,0 +1,92 @@
+#include "eval/cli/drive_stream.h"
+
+#include <chrono>
+#include <utility>
+
+#include <GeographicLib/NormalGravity.hpp>
+
+#include "eval/cli/progress.h"
+#include "nav/core/errors.h"
+
+namespace semnav::cli {
+namespace {
+
+// Latitude [deg] and ellipsoidal height [m] of the scene geo-reference, else of the first GPS
+// fix.
+std::optional<std::pair<double, double>> GravityPlace(const sim::Drive& drive) {
+  const nlohmann::json& m = drive.manifest;
+  if (m.is_object() && m.contains("scene") && m["scene"].is_object() &&
+      m["scene"].contains("geo_reference") && m["scene"]["geo_reference"].is_object()) {
+    const nlohmann::json& g = m["scene"]["geo_reference"];
+    if (g.contains("lat_deg") && g["lat_deg"].is_number() && g.contains("h_m") && g["h_m"].is_number()) {
+      return std::pair(g["lat_deg"].get<double>(), g["h_m"].get<double>());
+    }
+  }
+  for (const GpsFix& f : drive.gps) {
+    if (f.fix_type != GpsFixType::kNone) return std::pair(f.lat_deg, f.h_m);
+  }
+  return std::nullopt;
+}
+
+}  // namespace
+
+NavDrive LoadNavDrive(const std::filesystem::path& root) {
+  NavDrive out;
+  out.drive = sim::ReadDrive(root);
+  const std::string where = root.string();
+  if (out.drive.truth.empty()) throw InputError(where + ": the drive has no ground truth to start from");
+  if (out.drive.frames.empty()) throw InputError(where + ": the drive has no camera frames");
+  const auto place = GravityPlace(out.drive);
+  if (!place) {
+    throw InputError(where + ": no geo-reference for gravity (no manifest scene.geo_reference and "
+                     "no GPS fix)");
+  }
+  double gamma_north = 0.0, gamma_up = 0.0;
+  GeographicLib::NormalGravity::WGS84().Gravity(place->first, place->second, gamma_north, gamma_up);
+  out.gravity_in_world_m_s2 = Eigen::Vector3d(0.0, gamma_north, gamma_up);
+  const StampedState& first = out.drive.truth.front();
+  out.reference.t_ns = first.t_ns;
+  out.reference.world_from_body = first.world_from_body;
+  out.reference.v_in_world_m_s = first.v_world_m_s;
+  out.reference.gyro_bias_rad_s = first.gyro_bias_rad_s;
+  out.reference.accel_bias_m_s2 = first.accel_bias_m_s2;
+  return out;
+}
+
+double StreamDrive(const sim::Drive& drive, const std::optional<sim::SegmentationNoise>& noise,
+                   bool quiet, std::int64_t max_frames,
+                   const std::function<void(SensorEvent)>& add) {
+  const bool have_instances =
+      std::filesystem::is_directory(drive.root / "mav0" / "instance0" / "data");
+  const std::size_t num_frames =
+      max_frames >= 0 ? std::min(drive.frames.size(), static_cast<std::size_t>(max_frames))
+                      : drive.frames.size();
+  double io_ms = 0.0;
+  Progress progress("frames", static_cast<std::int64_t>(num_frames), quiet);
+  std::size_t k_imu = 0;
+  for (std::size_t i = 0; i < num_frames; ++i) {
+    const std::int64_t t = drive.frames[i].t_ns;
+    while (k_imu < drive.imu.size() && drive.imu[k_imu].t_ns <= t) add(drive.imu[k_imu++]);
+    const auto io_start = std::chrono::steady_clock::now();
+    CameraFrame frame;
+    frame.t_ns = t;
+    frame.image = sim::ReadFrameImage(drive, i);
+    Image8 truth_labels = sim::ReadFrameLabels(drive, i);
+    if (noise) {
+      const Image16 instances = have_instances ? sim::ReadFrameInstances(drive, i) : Image16();
+      frame.labels = noise->Apply(truth_labels, instances, static_cast<std::int64_t>(i));
+    } else {
+      frame.labels = std::move(truth_labels);
+    }
+    io_ms += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - io_start).count();
+    add(std::move(frame));
+    progress.Update(static_cast<std::int64_t>(i + 1));
+  }
+  if (num_frames == drive.frames.size()) {
+    while (k_imu < drive.imu.size()) add(drive.imu[k_imu++]);
+  }
+  progress.Finish();
+  return io_ms;
+}
+
+}  // namespace semnav::cli

@@ -1,0 +1,45 @@
+#pragma once
+// Feeding a recorded drive to the navigation system (ARCHITECTURE.md s2: nav consumes
+// time-ordered sensor events and never reads ground truth itself). Shared by `semnav nav`,
+// `semnav map` and `semnav bench tracking|estimator`, so all of them see the same events.
+
+#include <cstdint>
+#include <filesystem>
+#include <functional>
+#include <optional>
+
+#include <Eigen/Core>
+
+#include "nav/core/measurements.h"
+#include "nav/estimation/nav_state.h"
+#include "sim/drive/drive_reader.h"
+#include "sim/segmentation/segmentation_noise.h"
+
+namespace semnav::cli {
+
+/// A drive ready for nav: its folder contents, gravity and the evaluator's reference state.
+struct NavDrive {
+  sim::Drive drive;
+  // WGS84 normal gravity in the drive's world ENU frame [m/s^2] (GeographicLib NormalGravity)
+  // at the scene geo-reference (manifest.json scene.geo_reference), else at the first GPS fix.
+  Eigen::Vector3d gravity_in_world_m_s2 = Eigen::Vector3d::Zero();
+  // The first ground-truth state: what the evaluator hands nav as its initial state (nav
+  // applies its configured perturbation, InitialStateFrom).
+  NavState reference;
+};
+
+/// Reads the drive at `root` (sim::ReadDrive). InputError, naming the folder, when it has no
+/// ground truth, no camera frames or no geo-reference for gravity.
+NavDrive LoadNavDrive(const std::filesystem::path& root);
+
+/// Hands the drive's IMU samples and camera frames to `add` merged by time (at equal stamps
+/// IMU first, so a frame sees the inertial data up to its stamp). Frame labels are the
+/// ground truth with `noise` applied (sim/segmentation; perfect labels without it). Only the
+/// first `max_frames` frames (and the IMU up to the last of them) when max_frames >= 0.
+/// Shows a progress bar unless `quiet`. Returns the wall time spent reading frames and
+/// applying label noise [ms].
+double StreamDrive(const sim::Drive& drive, const std::optional<sim::SegmentationNoise>& noise,
+                   bool quiet, std::int64_t max_frames,
+                   const std::function<void(SensorEvent)>& add);
+
+}  // namespace semnav::cli
