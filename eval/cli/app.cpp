@@ -61,18 +61,23 @@ int Run(int argc, char** argv) {
   app.add_flag("--quiet", context.global.quiet, "No progress output");
 
   RegisterDoctorCommand(app, context);
+  RegisterRunCommand(app, context);
+  RegisterSweepCommand(app, context);
   RegisterExportCommand(app, context);
   RegisterDriveCommand(app, context);
   RegisterRenderCommand(app, context);
   RegisterBenchCommand(app, context);
   RegisterNavCommand(app, context);
+  RegisterMapCommand(app, context);
   RegisterEvalCommand(app, context);
-  RegisterStubCommands(app, context);
+  CLI::App* scene = AddCommand(app, "scene", "Build and inspect street scenes");
+  scene->require_subcommand(1);
   RegisterSceneMakeCommand(app, context);
   RegisterSceneInfoCommand(app, context);
   RegisterMapInfoCommand(app, context);
   for (CLI::App* eval : app.get_subcommands([](CLI::App* s) { return s->get_name() == "eval"; })) {
     RegisterEvalSegCommand(*eval, context);
+    RegisterResectionCommand(*eval, context);
   }
 
   std::unique_ptr<tbb::global_control> thread_limit;

@@ -53,12 +53,13 @@ struct Context {
 /// where the command prints figures.
 CLI::App* AddCommand(CLI::App& parent, const std::string& name, const std::string& help);
 
-/// Registers the commands defined in stub_commands.cpp / doctor_command.cpp.
-void RegisterStubCommands(CLI::App& app, Context& context);
+/// `doctor` (doctor_command.cpp) and `export` (export_command.cpp).
 void RegisterDoctorCommand(CLI::App& app, Context& context);
 void RegisterExportCommand(CLI::App& app, Context& context);
 /// `eval seg` (eval_seg_command.cpp), added to the `eval` command.
 void RegisterEvalSegCommand(CLI::App& eval, Context& context);
+/// `eval resection` (resection_command.cpp), added to the `eval` command: the paper's Table I.
+void RegisterResectionCommand(CLI::App& eval, Context& context);
 /// `drive` (drive_command.cpp).
 void RegisterDriveCommand(CLI::App& app, Context& context);
 /// `render` (render_command.cpp) and `bench` (bench_command.cpp).
@@ -69,19 +70,24 @@ void RegisterBenchNavCommands(CLI::App& bench, Context& context);
 /// `nav` (nav_command.cpp): odometry on a drive.
 void RegisterNavCommand(CLI::App& app, Context& context);
 /// `eval` (eval_command.cpp): a run's metrics against truth. Returns the command so that
-/// subcommands (`eval seg`, `eval resection`) can be added to it; call before
-/// RegisterStubCommands.
+/// subcommands (`eval seg`, `eval resection`) can be added to it.
 CLI::App* RegisterEvalCommand(CLI::App& app, Context& context);
-/// `scene make` (scene_make_command.cpp); call after RegisterStubCommands (it adds the
-/// subcommand to the existing `scene` parent).
+/// `scene make` (scene_make_command.cpp); call after Run has created the `scene`
+/// parent (it adds the subcommand to it).
 void RegisterSceneMakeCommand(CLI::App& app, Context& context);
-/// `scene info` (scene_info_command.cpp); call after RegisterStubCommands (it adds the
-/// subcommand to the existing `scene` parent).
+/// `scene info` (scene_info_command.cpp); call after Run has created the `scene`
+/// parent (it adds the subcommand to it).
 void RegisterSceneInfoCommand(CLI::App& app, Context& context);
 
-/// `map info` (map_info_command.cpp); call after RegisterStubCommands (it adds the
-/// subcommand to the existing `map` parent).
+/// `map` (map_command.cpp): builds a landmark map; call before RegisterMapInfoCommand.
+void RegisterMapCommand(CLI::App& app, Context& context);
+/// `map info` (map_info_command.cpp); call after RegisterMapCommand (it adds the
+/// subcommand to the `map` parent).
 void RegisterMapInfoCommand(CLI::App& app, Context& context);
+
+/// `run` (run_command.cpp) and `sweep` (sweep_command.cpp): experiments and their report.
+void RegisterRunCommand(CLI::App& app, Context& context);
+void RegisterSweepCommand(CLI::App& app, Context& context);
 
 /// Parses argv, runs the selected command, maps exceptions to exit codes; prints a failure
 /// as one line on stderr. Never throws.

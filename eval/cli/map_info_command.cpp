@@ -119,7 +119,7 @@ nlohmann::json ToJson(const MapReader& reader, const MapStats& s) {
 }  // namespace
 
 void RegisterMapInfoCommand(CLI::App& app, Context& context) {
-  CLI::App* map = app.get_subcommand("map");  // added by RegisterStubCommands
+  CLI::App* map = app.get_subcommand("map");  // added by RegisterMapCommand
   MapInfoArgs* args = &context.Hold<MapInfoArgs>();
   CLI::App* cmd = AddCommand(*map, "info", "Print landmark counts per class, extent, quality, provenance");
   cmd->add_option("map", args->map, "Map file (.sqlite)")->required();

@@ -10,7 +10,9 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cstdio>
 #include <filesystem>
+#include <functional>
 #include <iostream>
 #include <optional>
 
@@ -18,11 +20,13 @@
 #include <nlohmann/json.hpp>
 
 #include "eval/cli/app.h"
+#include "eval/cli/drive_stream.h"
 #include "eval/cli/progress.h"
 #include "eval/metrics/trajectory_metrics.h"
 #include "nav/core/errors.h"
 #include "nav/core/file_io.h"
 #include "nav/core/time.h"
+#include "nav/localization/map_localizer.h"
 #include "nav/odometry/visual_inertial_odometry.h"
 #include "sim/drive/drive_reader.h"
 #include "sim/segmentation/segmentation_noise.h"
@@ -71,10 +75,200 @@ nlohmann::json StatsJson(const std::vector<double>& values) {
   return {{"count", s.count}, {"median", s.median}, {"p90", s.p90}, {"mean", s.mean}, {"max", s.max}};
 }
 
-void RunNav(const NavArgs& args, const Context& context) {
-  if (!args.map.empty()) {
-    throw InternalError("'nav --map' (GPS-denied navigation against a map) is not implemented yet");
+// The drive's scene geo-reference (manifest.json scene.geo_reference {lat_deg, lon_deg, h_m}).
+std::optional<GeoOrigin> SceneGeoReference(const sim::Drive& drive) {
+  const nlohmann::json& m = drive.manifest;
+  if (!m.is_object() || !m.contains("scene") || !m["scene"].is_object()) return std::nullopt;
+  const nlohmann::json& scene = m["scene"];
+  if (!scene.contains("geo_reference") || !scene["geo_reference"].is_object()) return std::nullopt;
+  const nlohmann::json& g = scene["geo_reference"];
+  for (const char* key : {"lat_deg", "lon_deg", "h_m"}) {
+    if (!g.contains(key) || !g[key].is_number()) return std::nullopt;
   }
+  return GeoOrigin{g["lat_deg"].get<double>(), g["lon_deg"].get<double>(), g["h_m"].get<double>()};
+}
+
+nlohmann::json CountsJson(const OdometryCounters& c) {
+  return {
+      {"frames", c.frames}, {"keyframes", c.keyframes}, {"frames_dropped", c.frames_dropped},
+      {"frame_gaps", c.frame_gaps}, {"imu_samples", c.imu_samples}, {"imu_dropped", c.imu_dropped},
+      {"imu_gaps", c.imu_gaps}, {"gps_ignored", c.gps_ignored},
+      {"events_before_start", c.events_before_start}, {"tracking_lost", c.tracking_lost},
+      {"smoother_ok", c.smoother_ok}, {"smoother_imu_only", c.smoother_imu_only},
+      {"smoother_no_convergence", c.smoother_no_convergence},
+      {"smoother_solver_failed", c.smoother_solver_failed}, {"smoother_rejected", c.smoother_rejected},
+      {"observations", c.observations}, {"usable_observations", c.usable_observations},
+      {"tracks", c.tracks}, {"tracks_accepted", c.tracks_accepted},
+      {"tracks_rejected", c.tracks_rejected}, {"tracks_undecided", c.tracks_undecided},
+      {"tracks_frozen", c.tracks_frozen}};
+}
+
+// Per-keyframe matcher figures (<run>/map_matches.csv).
+std::string FormatMapMatches(const std::vector<KeyframeMatchRecord>& records) {
+  std::string text =
+      "#t_ns,frame_index,features,candidates,rejected_landmark_class,behind_camera,"
+      "no_feature_in_window,descriptor_failed,chi2_failed,rejected_observation_class,"
+      "duplicate_feature,matched,mean_search_radius_px,position_sigma_m,rotation_sigma_rad\n";
+  char line[400];
+  for (const KeyframeMatchRecord& r : records) {
+    const MapMatchStats& s = r.stats;
+    std::snprintf(line, sizeof line, "%lld,%lld,%d,%d,%d,%d,%d,%d,%d,%d,%d,%d,%.17g,%.17g,%.17g\n",
+                  static_cast<long long>(r.t_ns), static_cast<long long>(r.frame_index),
+                  r.num_features, s.candidates, s.rejected_landmark_class, s.behind_camera,
+                  s.no_feature_in_window, s.descriptor_failed, s.chi2_failed,
+                  s.rejected_observation_class, s.duplicate_feature, s.matched,
+                  s.mean_search_radius_px, r.position_sigma_m, r.rotation_sigma_rad);
+    text += line;
+  }
+  return text;
+}
+
+// `nav --map`: GPS-denied navigation against a pre-built landmark map (nav/localization).
+void RunNavMap(const NavArgs& args, const Context& context) {
+  ConfigDocument doc = args.config.empty() ? ConfigDocument::Empty()
+                                           : ConfigDocument::FromFile(args.config);
+  doc.ApplyOverrides(context.Overrides());
+  LocalizationOptions options = ReadLocalizationOptions(doc);
+  if (!args.gate.empty()) {
+    for (const auto& entry : EnumNames(GatePolicy{})) {
+      if (entry.name == args.gate) {
+        options.gate.policy = entry.value;
+        options.odometry.gate.policy = entry.value;
+      }
+    }
+  }
+  options.Validate();
+  // The map first: a bad map file is reported before the (slow) drive is read.
+  const std::filesystem::path map_path = std::filesystem::absolute(args.map).lexically_normal();
+  auto map = std::make_unique<MapSource>(map_path, std::nullopt);
+
+  std::optional<sim::SegmentationNoise> noise;
+  std::string noise_name = "none";
+  if (!args.noise.empty()) {
+    const auto noise_options =
+        ReadOptions<sim::SegmentationNoiseOptions>(ConfigDocument::FromFile(args.noise));
+    noise.emplace(noise_options, args.seed);
+    noise_name = noise_options.name;
+  }
+  const std::filesystem::path drive_root = std::filesystem::absolute(args.drive).lexically_normal();
+  const NavDrive nav_drive = LoadNavDrive(drive_root);
+  const sim::Drive& drive = nav_drive.drive;
+  const std::optional<GeoOrigin> origin = SceneGeoReference(drive);
+  if (!origin) {
+    throw InputError(args.drive + "/manifest.json: no scene.geo_reference {lat_deg, lon_deg, h_m} "
+                     "to place the map " + map_path.string() + " in");
+  }
+  map = std::make_unique<MapSource>(map_path, origin);
+  const bool converted = map->converted();
+  const GeoOrigin map_origin = map->map_origin();
+  const std::int64_t map_landmarks = map->NumLandmarks();
+  const std::string map_gate = map->map_gate_policy();
+
+  const NavState initial = InitialStateFrom(nav_drive.reference, options.odometry.initialization);
+  CameraRig rig{drive.camera.camera, drive.camera.body_from_cam};
+  MapLocalizer localizer(options, rig, nav_drive.gravity_in_world_m_s2, initial, std::move(map));
+  const auto start = std::chrono::steady_clock::now();
+  const double io_ms = StreamDrive(drive, noise, context.global.quiet, -1,
+                                   [&](SensorEvent e) { localizer.AddEvent(e); });
+  const double total_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const LocalizationResult result = localizer.Result();
+  const OdometryResult& odometry = result.odometry;
+
+  const std::filesystem::path run(args.output);
+  WriteFileAtomic(run / "trajectory.tum", FormatTum(odometry.Poses()));
+  WriteFileAtomic(run / "trajectory.csv", FormatEurocStates(odometry.States()));
+  WriteGateLog(run / "gate_log.csv", odometry.gate_log);
+  WriteFileAtomic(run / "track_observations.csv", FormatTrackObservations(odometry.track_observations));
+  WriteFileAtomic(run / "map_matches.csv", FormatMapMatches(result.keyframes));
+  // config.yaml holds the odometry part (what gate_log.csv's track gate ran with, as `semnav
+  // eval` reads it); localization.yaml the whole effective configuration.
+  WriteFileAtomic(run / "config.yaml", EffectiveConfigYaml(options.odometry));
+  WriteFileAtomic(run / "localization.yaml", EffectiveConfigYaml(options));
+
+  std::vector<double> frontend, estimator, per_frame, keyframe_estimator, matching, matches,
+      candidates, radius;
+  for (const OdometryFrame& f : odometry.frames) {
+    frontend.push_back(f.frontend_ms);
+    estimator.push_back(f.estimator_ms);
+    per_frame.push_back(f.frontend_ms + f.estimator_ms);
+    if (f.is_keyframe) keyframe_estimator.push_back(f.estimator_ms);
+  }
+  nlohmann::json totals = nlohmann::json::object();
+  const auto add_total = [&](const char* key, int value) {
+    totals[key] = (totals.contains(key) ? totals[key].get<std::int64_t>() : 0) + value;
+  };
+  for (const KeyframeMatchRecord& k : result.keyframes) {
+    matching.push_back(k.matching_ms);
+    matches.push_back(k.stats.matched);
+    candidates.push_back(k.stats.candidates);
+    if (k.stats.candidates > 0) radius.push_back(k.stats.mean_search_radius_px);
+    add_total("candidates", k.stats.candidates);
+    add_total("rejected_landmark_class", k.stats.rejected_landmark_class);
+    add_total("behind_camera", k.stats.behind_camera);
+    add_total("no_feature_in_window", k.stats.no_feature_in_window);
+    add_total("descriptor_failed", k.stats.descriptor_failed);
+    add_total("chi2_failed", k.stats.chi2_failed);
+    add_total("rejected_observation_class", k.stats.rejected_observation_class);
+    add_total("duplicate_feature", k.stats.duplicate_feature);
+    add_total("matched", k.stats.matched);
+  }
+  nlohmann::json stretches = nlohmann::json::array();
+  for (const NoMatchStretch& s : result.no_match_stretches) {
+    stretches.push_back({{"start_t_ns", s.start_t_ns}, {"end_t_ns", s.end_t_ns},
+                         {"duration_s", s.duration_s}, {"keyframes", s.keyframes},
+                         {"until_end", s.until_end}});
+  }
+  double longest_reported = 0.0;
+  for (const NoMatchStretch& s : result.no_match_stretches) longest_reported = std::max(longest_reported, s.duration_s);
+
+  nlohmann::json summary;
+  summary["drive"] = drive_root.string();
+  summary["perspective"] = "navigation";
+  summary["status"] = std::string(Name(odometry.status));
+  summary["message"] = odometry.message;
+  summary["gate_policy"] = std::string(EnumNames(GatePolicy{})[static_cast<int>(options.gate.policy)].name);
+  summary["noise"] = args.noise.empty() ? nlohmann::json(nullptr)
+                                        : nlohmann::json(std::filesystem::absolute(args.noise).lexically_normal().string());
+  summary["noise_name"] = noise_name;
+  summary["seed"] = args.seed;
+  summary["map"] = {{"path", map_path.string()},
+                    {"landmarks", map_landmarks},
+                    {"gate_policy", map_gate},
+                    {"geo_reference", {{"lat_deg", map_origin.lat_deg}, {"lon_deg", map_origin.lon_deg}, {"h_m", map_origin.h_m}}},
+                    {"converted_to_drive_geo_reference", converted}};
+  summary["counts"] = CountsJson(odometry.counters);
+  summary["map_matching"] = {
+      {"keyframes", static_cast<std::int64_t>(result.keyframes.size())},
+      {"keyframes_with_matches", result.keyframes_with_matches},
+      {"matches", result.total_matches},
+      {"matches_per_keyframe", StatsJson(matches)},
+      {"candidates_per_keyframe", StatsJson(candidates)},
+      {"search_radius_px", StatsJson(radius)},
+      {"totals", totals}};
+  summary["no_match_stretches"] = {
+      {"min_duration_s", options.matching.min_no_match_stretch_s},
+      {"count", static_cast<std::int64_t>(result.no_match_stretches.size())},
+      {"longest_s", longest_reported},
+      {"stretches", stretches}};
+  // Wall-clock figures: the only part of the outputs that differs between identical runs.
+  summary["timings"] = {{"frontend_ms", StatsJson(frontend)},
+                        {"estimator_ms", StatsJson(estimator)},
+                        {"keyframe_estimator_ms", StatsJson(keyframe_estimator)},
+                        {"map_matching_ms", StatsJson(matching)},
+                        {"per_frame_ms", StatsJson(per_frame)},
+                        {"frame_io_ms_total", io_ms},
+                        {"total_s", total_s}};
+  WriteFileAtomic(run / "summary.json", summary.dump(2) + "\n");
+  if (!context.global.quiet) {
+    std::cerr << "nav --map: " << summary["status"].get<std::string>() << " (" << odometry.message
+              << "); " << result.total_matches << " map matches in " << result.keyframes_with_matches
+              << " of " << result.keyframes.size() << " keyframes; per-frame median "
+              << eval::Percentile(per_frame, 50) << " ms; wrote " << run.string() << "\n";
+  }
+}
+
+void RunNav(const NavArgs& args, const Context& context) {
+  if (!args.map.empty()) return RunNavMap(args, context);
   ConfigDocument doc = args.config.empty() ? ConfigDocument::Empty()
                                            : ConfigDocument::FromFile(args.config);
   doc.ApplyOverrides(context.Overrides());
@@ -104,9 +298,6 @@ void RunNav(const NavArgs& args, const Context& context) {
     throw InputError(args.drive + ": no geo-reference for gravity (no GPS fix and no "
                      "manifest geo_reference)");
   }
-  const bool have_instances =
-      std::filesystem::is_directory(drive.root / "mav0" / "instance0" / "data");
-
   const StampedState& first = drive.truth.front();
   NavState reference;
   reference.t_ns = first.t_ns;
@@ -119,30 +310,8 @@ void RunNav(const NavArgs& args, const Context& context) {
   CameraRig rig{drive.camera.camera, drive.camera.body_from_cam};
   VisualInertialOdometry vio(options, rig, *gravity, initial);
   const auto start = std::chrono::steady_clock::now();
-  double io_ms = 0.0;
-  Progress progress("frames", static_cast<std::int64_t>(drive.frames.size()), context.global.quiet);
-  // Merge by time; at equal stamps IMU first, so a frame sees the inertial data up to its stamp.
-  std::size_t k_imu = 0;
-  for (std::size_t i = 0; i < drive.frames.size(); ++i) {
-    const std::int64_t t = drive.frames[i].t_ns;
-    while (k_imu < drive.imu.size() && drive.imu[k_imu].t_ns <= t) vio.AddEvent(drive.imu[k_imu++]);
-    const auto io_start = std::chrono::steady_clock::now();
-    CameraFrame frame;
-    frame.t_ns = t;
-    frame.image = sim::ReadFrameImage(drive, i);
-    Image8 gt = sim::ReadFrameLabels(drive, i);
-    if (noise) {
-      const Image16 instances = have_instances ? sim::ReadFrameInstances(drive, i) : Image16();
-      frame.labels = noise->Apply(gt, instances, static_cast<std::int64_t>(i));
-    } else {
-      frame.labels = std::move(gt);
-    }
-    io_ms += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - io_start).count();
-    vio.AddEvent(std::move(frame));
-    progress.Update(static_cast<std::int64_t>(i + 1));
-  }
-  while (k_imu < drive.imu.size()) vio.AddEvent(drive.imu[k_imu++]);
-  progress.Finish();
+  const double io_ms =
+      StreamDrive(drive, noise, context.global.quiet, -1, [&](SensorEvent e) { vio.AddEvent(e); });
   const double total_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   const OdometryResult result = vio.Result();
 
@@ -171,18 +340,7 @@ void RunNav(const NavArgs& args, const Context& context) {
                                         : nlohmann::json(std::filesystem::absolute(args.noise).lexically_normal().string());
   summary["noise_name"] = noise_name;
   summary["seed"] = args.seed;
-  summary["counts"] = {
-      {"frames", c.frames}, {"keyframes", c.keyframes}, {"frames_dropped", c.frames_dropped},
-      {"frame_gaps", c.frame_gaps}, {"imu_samples", c.imu_samples}, {"imu_dropped", c.imu_dropped},
-      {"imu_gaps", c.imu_gaps}, {"gps_ignored", c.gps_ignored},
-      {"events_before_start", c.events_before_start}, {"tracking_lost", c.tracking_lost},
-      {"smoother_ok", c.smoother_ok}, {"smoother_imu_only", c.smoother_imu_only},
-      {"smoother_no_convergence", c.smoother_no_convergence},
-      {"smoother_solver_failed", c.smoother_solver_failed}, {"smoother_rejected", c.smoother_rejected},
-      {"observations", c.observations}, {"usable_observations", c.usable_observations},
-      {"tracks", c.tracks}, {"tracks_accepted", c.tracks_accepted},
-      {"tracks_rejected", c.tracks_rejected}, {"tracks_undecided", c.tracks_undecided},
-      {"tracks_frozen", c.tracks_frozen}};
+  summary["counts"] = CountsJson(c);
   // Wall-clock figures: the only part of the outputs that differs between identical runs.
   summary["timings"] = {{"frontend_ms", StatsJson(frontend)},
                         {"estimator_ms", StatsJson(estimator)},
@@ -210,7 +368,9 @@ void RegisterNavCommand(CLI::App& app, Context& context) {
       ->check(CLI::IsMember({"off", "mode", "bayes"}));
   nav->add_option("--noise", a.noise, "Segmentation noise config (configs/noise/*.yaml); none = perfect labels");
   nav->add_option("--seed", a.seed, "Noise seed");
-  nav->add_option("--config", a.config, "Odometry config (configs/odometry/default.yaml); none = defaults");
+  nav->add_option("--config", a.config,
+                  "Odometry config (configs/odometry/default.yaml), with --map a localization config "
+                  "(configs/localization/default.yaml); none = defaults");
   nav->callback([&a, &context] { RunNav(a, context); });
 }
 

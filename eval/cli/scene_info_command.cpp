@@ -206,7 +206,7 @@ nlohmann::json ToJson(const sim::Scene& scene) {
 }  // namespace
 
 void RegisterSceneInfoCommand(CLI::App& app, Context& context) {
-  CLI::App* scene = app.get_subcommand("scene");  // added by RegisterStubCommands
+  CLI::App* scene = app.get_subcommand("scene");  // created in Run (app.cpp)
   SceneInfoArgs* args = &context.Hold<SceneInfoArgs>();
   CLI::App* cmd = AddCommand(*scene, "info", "Print counts per class, routes, variants, animations");
   cmd->add_option("scene", args->scene, "Scene file (.glb/.gltf)")->required();

@@ -1,3 +1,4 @@
 semnav_module(eval/experiments LAYER eval
-  SOURCES slurm.cpp
-  DEPS nav/core)
+  SOURCES slurm.cpp experiment_config.cpp step_cache.cpp runner.cpp report.cpp sweep.cpp
+  DEPS nav/core sim/drive sim/segmentation
+  EXTERNAL nlohmann_json::nlohmann_json)

@@ -1,3 +1,4 @@
 semnav_module(eval/metrics LAYER eval
-  SOURCES trajectory_metrics.cpp
-  DEPS nav/core)
+  SOURCES trajectory_metrics.cpp resection.cpp
+  DEPS nav/core nav/mapping nav/tracking
+  EXTERNAL semnav_dep_opencv)

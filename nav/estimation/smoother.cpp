@@ -16,6 +16,7 @@
 #include "nav/core/time.h"
 #include "nav/estimation/gps_factor.h"
 #include "nav/estimation/imu_factor.h"
+#include "nav/estimation/map_landmark_factor.h"
 #include "nav/estimation/marginalization.h"
 #include "nav/estimation/reprojection_factor.h"
 #include "nav/estimation/triangulation.h"
@@ -28,6 +29,16 @@ struct SlidingWindowSmoother::Keyframe {
   Eigen::Vector3d v, bg, ba;
   std::map<LandmarkId, Eigen::Vector2d> observations;  // undistorted normalized xy
   std::vector<GpsPositionMeasurement> gps;
+  // Map-landmark observations: undistorted normalized xy, map position, and the whitening
+  // W fixed at the keyframe's IMU prediction (map_landmark_factor.h).
+  struct MapObservation {
+    std::int64_t map_id = -1;
+    Eigen::Vector2d xy = Eigen::Vector2d::Zero();
+    Eigen::Vector3d p_in_world = Eigen::Vector3d::Zero();
+    Eigen::Matrix2d sqrt_information = Eigen::Matrix2d::Identity();
+  };
+  std::vector<MapObservation> map_observations;
+  double map_outlier_chi2 = 13.82;
   // The interval from the previous keyframe (absent for the first one).
   std::vector<ImuSegment> segments;
   std::optional<PreintegratedImu> preintegrated;
@@ -116,6 +127,31 @@ int SlidingWindowSmoother::AddObservations(const std::vector<LandmarkObservation
     Landmark& lm = landmarks_[o.id];
     lm.usable = o.usable;
     if (!o.usable) lm.triangulated = false;  // re-triangulated if the gate accepts it again
+  }
+  return dropped;
+}
+
+int SlidingWindowSmoother::AddMapObservations(const KeyframeInput& input, Keyframe& kf) {
+  int dropped = 0;
+  kf.map_outlier_chi2 = input.map_outlier_chi2 > 0.0 ? input.map_outlier_chi2 : 13.82;
+  const Rigid3d world_from_body = RigidFromPoseBlock(kf.pose.data());
+  for (const MapLandmarkObservation& o : input.map_observations) {
+    const std::optional<Eigen::Vector3d> ray =
+        o.pixel.allFinite() ? rig_.camera.Unproject(o.pixel) : std::nullopt;
+    const bool valid = ray && o.landmark_in_world_m.allFinite() && o.landmark_cov_m2.allFinite();
+    if (!valid) {
+      ++dropped;
+      continue;
+    }
+    Keyframe::MapObservation m;
+    m.map_id = o.map_id;
+    m.xy = ray->head<2>();
+    m.p_in_world = o.landmark_in_world_m;
+    m.sqrt_information = MapLandmarkFactor::SqrtInformation(
+        world_from_body, rig_.body_from_cam, rig_.camera.fx, rig_.camera.fy,
+        o.landmark_in_world_m, 0.5 * (o.landmark_cov_m2 + o.landmark_cov_m2.transpose()),
+        options_.pixel_sigma_px);
+    kf.map_observations.push_back(m);
   }
   return dropped;
 }
@@ -295,8 +331,19 @@ void SlidingWindowSmoother::Solve(SmootherStepSummary& summary) {
       ++summary.num_gps_used;
     }
   }
-  // Landmarks with two or more observations in the window, in front of every camera.
+  // Map landmarks: absolute corrections on the pose alone.
   int newest_observations_used = 0;
+  for (const auto& kf : keyframes_) {
+    for (const Keyframe::MapObservation& m : kf->map_observations) {
+      costs.emplace_back(MapLandmarkFactor::Create(m.xy, m.p_in_world, m.sqrt_information,
+                                                   rig_.body_from_cam, rig_.camera.fx,
+                                                   rig_.camera.fy));
+      problem.AddResidualBlock(costs.back().get(), loss_.get(), kf->pose.data());
+      ++summary.num_map_observations_used;
+      if (kf == keyframes_.back()) ++newest_observations_used;
+    }
+  }
+  // Landmarks with two or more observations in the window, in front of every camera.
   for (auto& [id, lm] : landmarks_) {
     if (!lm.triangulated || !lm.usable) continue;
     std::vector<Keyframe*> observers;
@@ -368,9 +415,10 @@ void SlidingWindowSmoother::Solve(SmootherStepSummary& summary) {
       latest_pose_covariance_ = cov;
     }
   }
-  if (summary.num_landmarks_used == 0 || newest_observations_used == 0) {
+  if ((summary.num_landmarks_used == 0 && summary.num_map_observations_used == 0) ||
+      newest_observations_used == 0) {
     summary.status = SmootherStatus::kImuOnly;
-    summary.message = summary.num_landmarks_used == 0
+    summary.message = summary.num_landmarks_used == 0 && summary.num_map_observations_used == 0
                           ? "no usable landmark in the window: IMU-only propagation"
                           : "no usable landmark in the new keyframe: propagated by the IMU";
   } else if (ceres_summary.termination_type == ceres::NO_CONVERGENCE) {
@@ -406,6 +454,27 @@ int SlidingWindowSmoother::RemoveOutliers() {
         ++it;
       }
     }
+  }
+  return removed;
+}
+
+int SlidingWindowSmoother::RemoveMapOutliers() {
+  int removed = 0;
+  for (const auto& kf : keyframes_) {
+    auto& list = kf->map_observations;
+    const std::size_t before = list.size();
+    list.erase(std::remove_if(list.begin(), list.end(),
+                              [&](const Keyframe::MapObservation& m) {
+                                const MapLandmarkFactor factor(m.xy, m.p_in_world,
+                                                               m.sqrt_information,
+                                                               rig_.body_from_cam,
+                                                               rig_.camera.fx, rig_.camera.fy);
+                                Eigen::Vector2d r;
+                                if (!factor(kf->pose.data(), r.data())) return true;
+                                return !(r.squaredNorm() <= kf->map_outlier_chi2);
+                              }),
+               list.end());
+    removed += static_cast<int>(before - list.size());
   }
   return removed;
 }
@@ -499,6 +568,14 @@ void SlidingWindowSmoother::MarginalizeOldest() {
           g.antenna_in_world_m, g.cov_m2, options_.gps_lever_arm_in_body_m));
       factors.push_back(
           LinearizeCostFunction(*cost, nullptr, {k0.pose.data()}, {&pose_manifold_}, {0}));
+    }
+    for (const Keyframe::MapObservation& m : k0.map_observations) {
+      const std::unique_ptr<ceres::CostFunction> cost(
+          MapLandmarkFactor::Create(m.xy, m.p_in_world, m.sqrt_information, rig_.body_from_cam,
+                                    rig_.camera.fx, rig_.camera.fy));
+      LinearizedFactor f =
+          LinearizeCostFunction(*cost, loss_.get(), {k0.pose.data()}, {&pose_manifold_}, {0});
+      if (f.residual.size() == 2) factors.push_back(std::move(f));
     }
     if (options_.marginalize_landmarks) {
       // For each landmark k0 observes that stays in the window: the information its k0
@@ -637,6 +714,8 @@ SmootherStepSummary SlidingWindowSmoother::AddKeyframe(const KeyframeInput& inpu
   predicted.t_ns = input.t_ns;
   kf->SetState(predicted);
   summary.num_dropped_observations += AddObservations(input.observations, *kf);
+  summary.num_map_observations_dropped += AddMapObservations(input, *kf);
+  summary.num_map_observations_new = static_cast<int>(kf->map_observations.size());
   for (const GpsPositionMeasurement& g : input.gps) {
     const bool on_time = std::abs(SecondsFromNs(g.t_ns - input.t_ns)) <= options_.gps_max_time_offset_s;
     const bool valid = g.antenna_in_world_m.allFinite() && g.cov_m2.allFinite() &&
@@ -652,7 +731,10 @@ SmootherStepSummary SlidingWindowSmoother::AddKeyframe(const KeyframeInput& inpu
   summary.num_new_landmarks = TriangulateNewLandmarks();
   Solve(summary);
   summary.num_rejected_observations = RemoveOutliers();
+  summary.num_map_observations_rejected = RemoveMapOutliers();
   if (static_cast<int>(keyframes_.size()) > options_.window_size) {
+    summary.num_map_observations_marginalized =
+        static_cast<int>(keyframes_.front()->map_observations.size());
     MarginalizeOldest();
     summary.marginalized = true;
   }

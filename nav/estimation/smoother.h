@@ -2,8 +2,10 @@
 // Sliding-window visual-inertial smoother over keyframe states (pose, velocity, gyro and
 // accel biases) with Ceres: preintegrated IMU factors between consecutive keyframes,
 // reprojection factors of world-frame 3D landmarks (robust loss), optional GPS antenna
-// position factors, and a linearized prior from marginalizing the oldest keyframe: its prior,
-// IMU and GPS factors and the information its observations add to landmarks that stay in
+// position factors, observations of pre-mapped landmarks on the pose only (GPS-denied
+// navigation, map_landmark_factor.h: robust loss, chi-square outlier removal), and a
+// linearized prior from marginalizing the oldest keyframe: its prior, IMU, GPS and
+// map-landmark factors and the information its observations add to landmarks that stay in
 // the window (docs/preintegration.md s7). This is the estimation back end of the paper's factor graph
 // (Murali, Chiu et al. ICRA 2017, s III-B): the semantic gate decides upstream which
 // landmarks' observations are passed in.
@@ -63,14 +65,29 @@ struct GpsPositionMeasurement {
   Eigen::Matrix3d cov_m2 = Eigen::Matrix3d::Identity();
 };
 
+/// An observation of a pre-mapped landmark (GPS-denied navigation, map_landmark_factor.h):
+/// the matched distorted pixel [px] and the landmark's map position in world ENU [m] with its
+/// 3x3 covariance [m^2] (zero = exact). The landmark is not a state; the factor acts on the
+/// keyframe pose only. `map_id` is the map's landmark id (reporting only).
+struct MapLandmarkObservation {
+  std::int64_t map_id = -1;
+  Eigen::Vector2d pixel = Eigen::Vector2d::Zero();
+  Eigen::Vector3d landmark_in_world_m = Eigen::Vector3d::Zero();
+  Eigen::Matrix3d landmark_cov_m2 = Eigen::Matrix3d::Zero();
+};
+
 /// Everything that arrives with one keyframe: its time, the IMU samples since the previous
 /// keyframe (up to and including t_ns; older or repeated stamps are dropped and counted), its
-/// landmark observations and GPS fixes taken within gps_max_time_offset_s of t_ns.
+/// landmark observations, GPS fixes taken within gps_max_time_offset_s of t_ns, and
+/// observations of map landmarks. A map observation whose whitened squared residual exceeds
+/// map_outlier_chi2 after a solve is removed (2 degrees of freedom; 13.82 = 99.9 %).
 struct KeyframeInput {
   std::int64_t t_ns = 0;
   std::vector<ImuSample> imu;
   std::vector<LandmarkObservation> observations;
   std::vector<GpsPositionMeasurement> gps;
+  std::vector<MapLandmarkObservation> map_observations;
+  double map_outlier_chi2 = 13.82;  // [-], > 0
 };
 
 enum class SmootherStatus {
@@ -105,6 +122,11 @@ struct SmootherStepSummary {
   double max_imu_hold_s = 0.0;
   int num_gps_used = 0;       // GPS factors in this step's optimization (whole window)
   int num_gps_dropped = 0;    // too far from the keyframe time or bad covariance
+  int num_map_observations_used = 0;      // map-landmark factors in this step (whole window)
+  int num_map_observations_new = 0;       // of the new keyframe's input, accepted [-]
+  int num_map_observations_dropped = 0;   // could not be undistorted, bad values [-]
+  int num_map_observations_rejected = 0;  // removed by the chi-square check after the solve
+  int num_map_observations_marginalized = 0;  // folded into the prior with the oldest keyframe
   bool marginalized = false;  // the oldest keyframe left the window in this step
 };
 
@@ -175,6 +197,8 @@ class SlidingWindowSmoother {
   std::vector<ImuSegment> TakeSegments(std::int64_t t0_ns, std::int64_t t1_ns,
                                        SmootherStepSummary& summary);
   int AddObservations(const std::vector<LandmarkObservation>& observations, Keyframe& kf);
+  int AddMapObservations(const KeyframeInput& input, Keyframe& kf);
+  int RemoveMapOutliers();
   PreintegratedImu Integrate(const std::vector<ImuSegment>& segments, const Eigen::Vector3d& bg,
                              const Eigen::Vector3d& ba) const;
   void RepropagateIfNeeded();

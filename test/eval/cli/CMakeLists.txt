@@ -1,3 +1,8 @@
 semnav_test(eval/cli SOURCES app_test.cpp drive_command_test.cpp DEPS nav/core)
 target_link_libraries(test_eval_cli PRIVATE nlohmann_json::nlohmann_json)
 add_dependencies(test_eval_cli semnav)
+
+# `semnav eval resection` end to end (needs the executable; builds a map fixture from a drive).
+semnav_test(eval/cli/resection SOURCES resection_command_test.cpp DEPS sim/drive nav/mapping nav/tracking)
+target_link_libraries(test_eval_cli_resection PRIVATE nlohmann_json::nlohmann_json OpenImageIO::OpenImageIO)
+add_dependencies(test_eval_cli_resection semnav)

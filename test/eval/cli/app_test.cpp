@@ -50,10 +50,11 @@ TEST_CASE("semnav: --set on a command without a config is bad input", "[cli]") {
   REQUIRE(RunCommand(SemnavExe() + " doctor --set nonsense").exit_code == 2);
 }
 
-TEST_CASE("semnav: commands of later issues say so and exit 3", "[cli]") {
-  const auto r = RunCommand(SemnavExe() + " run configs/experiments/paper.yaml -o /tmp/x");
-  REQUIRE(r.exit_code == 3);
-  REQUIRE_THAT(r.err, Contains("not implemented yet"));
+TEST_CASE("semnav: a missing config file is bad input, named in one line", "[cli]") {
+  const auto r = RunCommand(SemnavExe() + " run no/such/experiment.yaml -o /tmp/semnav_app_test_run");
+  REQUIRE(r.exit_code == 2);
+  REQUIRE_THAT(r.err, Contains("no/such/experiment.yaml"));
+  REQUIRE(std::count(r.err.begin(), r.err.end(), '\n') == 1);
 }
 
 TEST_CASE("semnav doctor: every dependency works, and --json prints one object", "[cli]") {

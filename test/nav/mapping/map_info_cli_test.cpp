@@ -72,15 +72,15 @@ TEST_CASE("semnav map info: a bad file is one line and exit code 2", "[cli]") {
   }
 }
 
-TEST_CASE("semnav map: help works, the parent is still a stub, info needs a file", "[cli]") {
+TEST_CASE("semnav map: help works, a missing drive and info without a file are bad input", "[cli]") {
   auto r = test::RunCommand(test::SemnavExe() + " map --help");
   CHECK(r.exit_code == 0);
   CHECK_THAT(r.out, Contains("info"));
   r = test::RunCommand(test::SemnavExe() + " map info --help");
   CHECK(r.exit_code == 0);
   r = test::RunCommand(test::SemnavExe() + " map some/drive -o x.sqlite");
-  CHECK(r.exit_code == 3);
-  CHECK_THAT(r.err, Contains("not implemented"));
+  CHECK(r.exit_code == 2);
+  CHECK_THAT(r.err, Contains("some/drive"));
   r = test::RunCommand(test::SemnavExe() + " map info");
   CHECK(r.exit_code == 2);
 }

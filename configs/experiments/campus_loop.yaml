@@ -1,0 +1,27 @@
+# The paper's study on the campus-sized loop (configs/scenes/campus_loop.yaml, 5.6 km like the
+# paper's campus loop): the town drive configs with the scene swapped (docs/experiments.md).
+#   semnav run configs/experiments/campus_loop.yaml -o out/campus_loop --jobs 2
+name: campus_loop
+drives:
+  winter_morning: {config: ../drives/winter_morning.yaml, set: [scene=../scenes/campus_loop.yaml]}
+  winter_noon: {config: ../drives/winter_noon.yaml,
+                set: [scene=../scenes/campus_loop.yaml, output.export_labels=true]}
+  spring_morning: {config: ../drives/spring_morning.yaml,
+                   set: [scene=../scenes/campus_loop.yaml, output.export_labels=true]}
+noise:
+  segnet: {file: ../noise/segnet.yaml}
+odometry_config: ../odometry/default.yaml
+seeds: [1]
+selection: {without: off, with: mode}
+tables: [segmentation, resection, gps_denied, odometry]
+mapping_drive: winter_morning
+test_drives: [winter_noon, spring_morning]
+navigation_noise: segnet
+segmentation: {noise: [segnet], stride: 20}
+paper:
+  - {table: gps_denied, row: winter_noon, metric: rms_m, without: 0.5378, with: 0.4207}
+  - {table: gps_denied, row: spring_morning, metric: rms_m, without: 1.1300, with: 0.9640}
+  - {table: resection, row: winter_noon, metric: mean_m, without: 2.084, with: 1.586}
+  - {table: resection, row: spring_morning, metric: mean_m, without: 1.405, with: 1.140}
+gates:
+  gated_over_ungated_rms: {max: 1.0}

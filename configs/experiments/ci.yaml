@@ -1,0 +1,29 @@
+# CI experiment on the small ci scene: the paper's study shrunk to run in a few minutes on two
+# cores (docs/experiments.md). Drives are cut to 20 s (~145 m, enough for 100 m drift segments)
+# and the test drives export their noisy labels for the report's sample-frame plot.
+#   semnav run configs/experiments/ci.yaml -o out/ci [--jobs 2]
+name: ci
+drives:
+  ci_winter_morning: {config: ../drives/ci_winter_morning.yaml, set: [duration_s=20]}
+  ci_winter_noon: {config: ../drives/ci_winter_noon.yaml, set: [duration_s=20, output.export_labels=true]}
+  ci_spring_morning: {config: ../drives/ci_spring_morning.yaml, set: [duration_s=20, output.export_labels=true]}
+noise:
+  segnet: {file: ../noise/segnet.yaml}
+odometry_config: ../odometry/default.yaml
+seeds: [1]
+selection: {without: off, with: mode}
+tables: [segmentation, resection, gps_denied, odometry]
+mapping_drive: ci_winter_morning
+test_drives: [ci_winter_noon, ci_spring_morning]
+navigation_noise: segnet
+segmentation: {drives: [ci_spring_morning], noise: [segnet], stride: 10}
+# Accuracy gates on metrics.json "metrics" (a missing metric fails its gate).
+gates:
+  # GPS-denied navigation against the map (Table II), with the gate, and its ratio to without.
+  gated_rms_m: {max: 5.0}
+  gated_over_ungated_rms: {max: 1.05}
+  # Odometry (Table III): drift with the gate, and the gate must not make it worse.
+  odometry_gated_drift_pct: {max: 5.0}
+  odometry_gated_over_ungated_ate: {max: 1.10}
+  # The noise model stays near the paper's SegNet global accuracy (90.02 %).
+  seg_segnet_global_accuracy_pct: {min: 85.0, max: 95.0}

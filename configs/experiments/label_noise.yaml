@@ -1,0 +1,20 @@
+# Beyond the paper: odometry accuracy and gate precision/recall against the segmentation
+# label-error rate, per gate policy, over seeds (ARCHITECTURE.md sections 1 and 7). Each point
+# is the shared (cached) ci drive + one odometry run whose noise config is segnet.yaml with
+# label_error_rate set to the point's rate (written to OUT/inputs/).
+#   semnav sweep configs/experiments/label_noise.yaml -o out/label_noise [--jobs 2 | --slurm]
+name: label_noise
+drives:
+  ci_spring_morning: {config: ../drives/ci_spring_morning.yaml, set: [duration_s=20]}
+noise:
+  segnet: {file: ../noise/segnet.yaml}
+odometry_config: ../odometry/default.yaml
+seeds: [1, 2]
+sweep:
+  drives: [ci_spring_morning]
+  noise: segnet
+  label_error_rates: [0.0, 0.1, 0.2, 0.3, 0.4]
+  policies: [off, mode, bayes]
+  slurm_timeout_min: 240
+gates:
+  sweep_points_failed: {max: 0}

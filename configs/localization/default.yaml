@@ -1,0 +1,142 @@
+# GPS-denied navigation against a pre-built landmark map, the third perspective of Murali,
+# Chiu et al. 2017 (s III-E, IV-C): odometry (tracker -> track gate -> smoother) plus, at
+# every keyframe, 2D-3D matches of the keyframe's ORB features against the map landmarks in
+# view, gated by the navigation class set, as pose-only factors
+# (nav/localization/localization_options.h). `semnav nav DRIVE --map MAP --config THIS`;
+# --gate off|mode|bayes sets both gate.policy and odometry.gate.policy. Every key is
+# optional; these are the defaults except where a comment says otherwise.
+odometry:                    # configs/odometry/default.yaml
+  tracking:                    # configs/tracking/default.yaml
+    orb:
+      num_features: 2000
+      scale_factor: 1.2
+      num_levels: 8
+      initial_fast_threshold: 12
+      min_fast_threshold: 7
+      cell_size_px: 30
+      edge_threshold_px: 19
+      pattern_seed: 2011
+    max_tracks: 1000
+    min_distance_px: 6
+    border_px: 8
+    max_track_length: 200
+    min_features: 50
+    min_tracked_features: 20
+    klt:
+      window_px: 21
+      pyramid_levels: 3
+      max_iterations: 30
+      epsilon_px: 0.01
+      max_forward_backward_px: 0.5
+    rejection:
+      enabled: true
+      threshold_px: 1.0
+      confidence: 0.999
+      min_points: 15
+      max_iterations: 1000
+      seed: 0
+    keyframe:
+      min_parallax_px: 20
+      min_tracked_fraction: 0.6
+      max_interval_s: 1.0
+  gate:                        # configs/gates/tracking.yaml, with a bayes confusion matrix
+    perspective: tracking
+    policy: mode
+    min_observations: 3
+    valid_classes: [Building, Pole, RoadMarking, Road, Pavement, Tree, SignSymbol, Fence]
+    rejected_classes: [Sky, Pedestrian, Vehicle, Bike]
+    bayes:
+      threshold: 0.5
+      smoothing: 0.01
+      # SegNet's per-class accuracy on the diagonal (configs/gates/mapping_bayes.yaml): the
+      # validation matrix a user would pass for their network.
+      confusion:
+        Sky: {Sky: 0.9043, Building: 0.0479, Pole: 0.0048, Tree: 0.0335, SignSymbol: 0.0048, Fence: 0.0048}
+        Building: {Sky: 0.0126, Building: 0.9372, Pole: 0.0063, Pavement: 0.0063, Tree: 0.0188, SignSymbol: 0.0063, Fence: 0.0063, Vehicle: 0.0063}
+        Pole: {Sky: 0.0649, Building: 0.1731, Pole: 0.5672, Pavement: 0.0433, Tree: 0.1082, SignSymbol: 0.0433}
+        RoadMarking: {RoadMarking: 0.0500, Road: 0.8075, Pavement: 0.1425}
+        Road: {Building: 0.0021, RoadMarking: 0.0103, Road: 0.9588, Pavement: 0.0247, Vehicle: 0.0041}
+        Pavement: {Building: 0.0618, RoadMarking: 0.0309, Road: 0.4327, Pavement: 0.3818, Fence: 0.0618, Pedestrian: 0.0309}
+        Tree: {Sky: 0.0174, Building: 0.0313, Pole: 0.0070, Pavement: 0.0070, Tree: 0.9304, Fence: 0.0070}
+        SignSymbol: {Sky: 0.0656, Building: 0.1750, Pole: 0.1313, Tree: 0.0656, SignSymbol: 0.5624}
+        Fence: {Building: 0.1538, Pole: 0.0385, Pavement: 0.0769, Tree: 0.0962, Fence: 0.6154, Vehicle: 0.0192}
+        Vehicle: {Building: 0.0362, Road: 0.0259, Pavement: 0.0155, Fence: 0.0103, Vehicle: 0.8966, Pedestrian: 0.0103, Bike: 0.0052}
+        Pedestrian: {Building: 0.0037, Pole: 0.0022, Pavement: 0.0030, Vehicle: 0.0015, Pedestrian: 0.9852, Bike: 0.0044}
+        Bike: {Building: 0.0275, Pavement: 0.0138, Fence: 0.0138, Vehicle: 0.0275, Pedestrian: 0.0551, Bike: 0.8623}
+  estimation:                  # configs/estimation/default.yaml
+    window_size: 10              # keyframes in the optimization
+    max_iterations: 10           # Levenberg-Marquardt iterations per keyframe
+    num_threads: 1               # 1 is bit-reproducible
+    marginalization: schur       # schur | fix_oldest
+    marginalize_landmarks: true  # schur: keep what the oldest keyframe's observations add to landmarks
+    imu:                         # Kalibr units (MicroStrain 3DM-GX4-class MEMS)
+      gyroscope_noise_density: 2.0e-4      # [rad/s/sqrt(Hz)]
+      accelerometer_noise_density: 2.0e-3  # [m/s^2/sqrt(Hz)]
+      gyroscope_random_walk: 2.0e-5        # [rad/s^2/sqrt(Hz)]
+      accelerometer_random_walk: 2.0e-4    # [m/s^3/sqrt(Hz)]
+      update_rate_hz: 100.0                # [Hz]
+    max_imu_gap_s: 0.05
+    repropagate_gyro_bias_rad_s: 0.005
+    repropagate_accel_bias_m_s2: 0.05
+    pixel_sigma_px: 1.0
+    robust_loss: huber           # none | huber | cauchy
+    robust_loss_scale: 2.0       # [sigmas]
+    min_parallax_deg: 1.0
+    min_depth_m: 0.5
+    max_depth_m: 200.0
+    max_triangulation_error_px: 3.0
+    outlier_threshold_px: 6.0
+    gps_max_time_offset_s: 0.005
+    gps_lever_arm_in_body_m: [0.0, 0.0, 0.0]
+    initial_prior:
+      position_sigma_m: 0.5        # differs from odometry: the initial fix is rough, the map decides
+      rotation_sigma_rad: 0.01
+      velocity_sigma_m_s: 0.1
+      gyro_bias_sigma_rad_s: 0.01
+      accel_bias_sigma_m_s2: 0.1
+  max_frame_interval_s: 0.075  # frame intervals above this count as frame gaps [s]
+  observation_log_stride: 5    # every 5th frame's observations go to track_observations.csv
+  initialization:              # applied by the caller to its reference initial state
+    position_offset_m: [0.0, 0.0, 0.0]
+    rotation_offset_rad: [0.0, 0.0, 0.0]
+    velocity_offset_m_s: [0.0, 0.0, 0.0]
+    zero_biases: true
+gate:                        # map matches: configs/gates/navigation.yaml
+  perspective: navigation
+  policy: mode
+  min_observations: 3
+  valid_classes: [Pole, RoadMarking, Pavement, SignSymbol, Tree, Building, Fence]
+  rejected_classes: [Sky, Pedestrian, Vehicle, Bike, Road]
+  bayes:
+    threshold: 0.5
+    smoothing: 0.01
+matching:
+  orb:                       # the paper's ORB-SLAM2 settings (s IV-A)
+    num_features: 2000
+    scale_factor: 1.2
+    num_levels: 8
+    initial_fast_threshold: 12
+    min_fast_threshold: 7
+    cell_size_px: 30
+    edge_threshold_px: 19
+    pattern_seed: 2011
+  min_depth_m: 1.0             # landmarks in view between these depths [m]
+  max_depth_m: 80.0
+  position_sigma_m: 0.5        # predicted-pose sigma after a keyframe with matches [m]
+  rotation_sigma_rad: 0.01     # [rad]
+  position_sigma_growth_m_s: 0.3     # growth while nothing matches [m/s]
+  rotation_sigma_growth_rad_s: 0.003 # [rad/s]
+  max_position_sigma_m: 5.0
+  max_rotation_sigma_rad: 0.05
+  pixel_sigma_px: 2.0          # cross-session keypoint noise used for windows and chi2 [px]
+  search_sigma_k: 3.0          # window radius = k * projected sigma, clamped [px]
+  min_search_radius_px: 6.0
+  max_search_radius_px: 80.0
+  max_hamming_distance: 64     # [bits]
+  lowe_ratio: 0.8
+  max_level_difference: 2
+  chi2_threshold: 9.21         # predicted reprojection, 2 dof, 99 %
+  outlier_chi2: 13.82          # after the smoother's solve, 2 dof, 99.9 %
+  max_matches: 150             # per keyframe
+  track_association_px: 2.0    # keypoint -> tracked feature for the label history [px]
+  min_no_match_stretch_s: 1.0  # report keyframe runs without matches at least this long [s]

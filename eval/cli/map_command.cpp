@@ -1,0 +1,291 @@
+// `semnav map DRIVE -o MAP.sqlite [--gate off|mode|bayes] [--noise N.yaml --seed S]
+// [--config configs/mapping/default.yaml] [--json]`: geo-referenced map building (the
+// paper's mapping perspective, nav/mapping/map_builder.h) on a recorded drive. Wires the
+// drive into nav: reads it, applies the segmentation-noise model to the ground-truth labels
+// frame by frame (perfect labels without --noise), takes the GPS fixes (mav0/gps0), the
+// antenna lever arm (mav0/gps0/sensor.yaml lever_arm_m) and the scene geo-reference
+// (manifest.json scene.geo_reference), gravity from GeographicLib NormalGravity there, and
+// starts from the drive's first ground-truth state. Writes the map atomically (WriteLandmarkMap)
+// with the effective config, gate policy, version and command line in its metadata.
+// With --json prints one JSON object: counts, timing, quality; the keyframe position RMS
+// against the drive's truth is reported under "truth_check" (eval only; nav never sees it).
+// The `map info` subcommand is map_info_command.cpp.
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <iostream>
+#include <optional>
+#include <sstream>
+
+#include <GeographicLib/NormalGravity.hpp>
+#include <nlohmann/json.hpp>
+#include <yaml-cpp/yaml.h>
+
+#include "eval/cli/app.h"
+#include "eval/cli/progress.h"
+#include "eval/doctor/doctor.h"
+#include "nav/core/errors.h"
+#include "nav/core/file_io.h"
+#include "nav/mapping/map_builder.h"
+#include "sim/drive/drive_reader.h"
+#include "sim/segmentation/segmentation_noise.h"
+
+namespace semnav::cli {
+namespace {
+
+struct MapArgs {
+  std::string drive, output, gate, noise, config;
+  std::uint64_t seed = 0;
+  bool json = false;
+};
+
+// manifest.json scene.geo_reference {lat_deg, lon_deg, h_m}: the origin of the drive's world
+// ENU frame.
+MapOrigin GeoReferenceOf(const sim::Drive& drive) {
+  const nlohmann::json& m = drive.manifest;
+  const std::string where = (drive.root / "manifest.json").string();
+  if (!m.contains("scene") || !m["scene"].is_object() || !m["scene"].contains("geo_reference")) {
+    throw InputError(where + ": no scene.geo_reference (the origin of the world ENU frame)");
+  }
+  const nlohmann::json& g = m["scene"]["geo_reference"];
+  MapOrigin o;
+  const auto number = [&](const char* key) {
+    if (!g.is_object() || !g.contains(key) || !g[key].is_number()) {
+      throw InputError(where + ": scene.geo_reference." + key + ": expected a number");
+    }
+    return g[key].get<double>();
+  };
+  o.lat_deg = number("lat_deg");
+  o.lon_deg = number("lon_deg");
+  o.h_m = number("h_m");
+  if (!(std::abs(o.lat_deg) <= 90.0) || !(std::abs(o.lon_deg) <= 180.0) || !std::isfinite(o.h_m)) {
+    throw InputError(where + ": scene.geo_reference out of range");
+  }
+  return o;
+}
+
+// mav0/gps0/sensor.yaml lever_arm_m: the antenna in the body frame [m].
+Eigen::Vector3d LeverArmOf(const sim::Drive& drive) {
+  const std::filesystem::path path = drive.root / "mav0" / "gps0" / "sensor.yaml";
+  if (!std::filesystem::is_regular_file(path)) {
+    throw InputError(path.string() + ": missing (the GPS sensor description with lever_arm_m)");
+  }
+  const ConfigDocument doc = ConfigDocument::FromFile(path);
+  const YAML::Node node = doc.root().IsMap() ? doc.root()["lever_arm_m"] : YAML::Node();
+  if (!node.IsDefined() || !node.IsSequence() || node.size() != 3) {
+    throw InputError(path.string() + ": lever_arm_m: expected a list of 3 numbers");
+  }
+  Eigen::Vector3d lever;
+  for (int i = 0; i < 3; ++i) {
+    try {
+      lever[i] = node[static_cast<std::size_t>(i)].as<double>();
+    } catch (const YAML::Exception&) {
+      throw InputError(path.string() + ": lever_arm_m[" + std::to_string(i) + "]: expected a number");
+    }
+    if (!std::isfinite(lever[i])) {
+      throw InputError(path.string() + ": lever_arm_m[" + std::to_string(i) + "]: not finite");
+    }
+  }
+  return lever;
+}
+
+// Truth position at t (exact stamp or linear interpolation between the neighbours).
+std::optional<Eigen::Vector3d> TruthAt(const std::vector<StampedState>& truth, std::int64_t t) {
+  const auto it = std::lower_bound(truth.begin(), truth.end(), t,
+                                   [](const StampedState& s, std::int64_t v) { return s.t_ns < v; });
+  if (it != truth.end() && it->t_ns == t) return it->world_from_body.translation;
+  if (it == truth.end() || it == truth.begin()) return std::nullopt;
+  const StampedState& a = *std::prev(it);
+  const double w = static_cast<double>(t - a.t_ns) / static_cast<double>(it->t_ns - a.t_ns);
+  return (1.0 - w) * a.world_from_body.translation + w * it->world_from_body.translation;
+}
+
+double PositionRms(const std::vector<NavState>& states, const std::vector<StampedState>& truth,
+                   double* max_error) {
+  double sum = 0.0;
+  int n = 0;
+  *max_error = 0.0;
+  for (const NavState& s : states) {
+    const auto p = TruthAt(truth, s.t_ns);
+    if (!p) continue;
+    const double e = (s.world_from_body.translation - *p).norm();
+    sum += e * e;
+    *max_error = std::max(*max_error, e);
+    ++n;
+  }
+  return n > 0 ? std::sqrt(sum / n) : 0.0;
+}
+
+std::string CommandLine(const MapArgs& a, const Context& context) {
+  std::string s = "semnav map " + a.drive + " -o " + a.output;
+  if (!a.gate.empty()) s += " --gate " + a.gate;
+  if (!a.noise.empty()) s += " --noise " + a.noise + " --seed " + std::to_string(a.seed);
+  if (!a.config.empty()) s += " --config " + a.config;
+  for (const std::string& set : context.global.set) s += " --set '" + set + "'";
+  return s;
+}
+
+void RunMap(const MapArgs& args, const Context& context) {
+  if (args.drive.empty()) throw InputError("map: the DRIVE folder is required");
+  if (args.output.empty()) throw InputError("map: -o MAP.sqlite is required");
+  ConfigDocument doc = args.config.empty() ? ConfigDocument::Empty()
+                                           : ConfigDocument::FromFile(args.config);
+  doc.ApplyOverrides(context.Overrides());
+  MappingOptions options = ReadMappingOptions(doc);
+  if (!args.gate.empty()) {
+    for (const auto& entry : EnumNames(GatePolicy{})) {
+      if (entry.name == args.gate) options.odometry.gate.policy = entry.value;
+    }
+  }
+  options.Validate();
+
+  std::optional<sim::SegmentationNoise> noise;
+  std::string noise_name = "none";
+  if (!args.noise.empty()) {
+    const auto noise_options =
+        ReadOptions<sim::SegmentationNoiseOptions>(ConfigDocument::FromFile(args.noise));
+    noise.emplace(noise_options, args.seed);
+    noise_name = noise_options.name;
+  }
+
+  const std::filesystem::path drive_root = std::filesystem::absolute(args.drive).lexically_normal();
+  if (!std::filesystem::is_directory(drive_root)) {
+    throw InputError(args.drive + ": no such drive folder");
+  }
+  const sim::Drive drive = sim::ReadDrive(drive_root);
+  if (drive.truth.empty()) throw InputError(args.drive + ": the drive has no ground truth to start from");
+  if (drive.frames.empty()) throw InputError(args.drive + ": the drive has no camera frames");
+  if (options.gps.enabled && drive.gps.empty()) {
+    throw InputError(args.drive + ": the drive has no GPS fixes (mav0/gps0/data.csv); "
+                     "geo-referenced mapping needs GPS");
+  }
+  MapBuildInput input;
+  input.origin = GeoReferenceOf(drive);
+  input.gps_lever_arm_in_body_m = drive.gps.empty() ? Eigen::Vector3d::Zero() : LeverArmOf(drive);
+  double gamma_north = 0.0, gamma_up = 0.0;
+  GeographicLib::NormalGravity::WGS84().Gravity(input.origin.lat_deg, input.origin.h_m, gamma_north,
+                                                gamma_up);
+  input.gravity_in_world_m_s2 = Eigen::Vector3d(0.0, gamma_north, gamma_up);
+  input.rig = CameraRig{drive.camera.camera, drive.camera.body_from_cam};
+  const StampedState& first = drive.truth.front();
+  input.reference_initial.t_ns = first.t_ns;
+  input.reference_initial.world_from_body = first.world_from_body;
+  input.reference_initial.v_in_world_m_s = first.v_world_m_s;
+  input.reference_initial.gyro_bias_rad_s = first.gyro_bias_rad_s;
+  input.reference_initial.accel_bias_m_s2 = first.accel_bias_m_s2;
+  input.imu = drive.imu;
+  input.gps = drive.gps;
+  for (const sim::DriveFrame& f : drive.frames) input.frame_t_ns.push_back(f.t_ns);
+  const bool have_instances =
+      std::filesystem::is_directory(drive.root / "mav0" / "instance0" / "data");
+  input.load_frame = [&](std::size_t i) {
+    CameraFrame frame;
+    frame.t_ns = drive.frames[i].t_ns;
+    frame.image = sim::ReadFrameImage(drive, i);
+    Image8 gt = sim::ReadFrameLabels(drive, i);
+    if (noise) {
+      const Image16 instances = have_instances ? sim::ReadFrameInstances(drive, i) : Image16();
+      frame.labels = noise->Apply(gt, instances, static_cast<std::int64_t>(i));
+    } else {
+      frame.labels = std::move(gt);
+    }
+    return frame;
+  };
+  Progress progress("frames", static_cast<std::int64_t>(drive.frames.size()), context.global.quiet);
+  input.progress = [&](std::size_t done, std::size_t) { progress.Update(static_cast<std::int64_t>(done)); };
+  input.source_drive = drive_root.string();
+  input.semnav_version = SemnavVersion();
+  input.created_by = CommandLine(args, context);
+  input.extra_metadata["noise"] = args.noise.empty() ? "none" : args.noise;
+  input.extra_metadata["noise_name"] = noise_name;
+  input.extra_metadata["seed"] = std::to_string(args.seed);
+
+  const MapBuildResult result = BuildLandmarkMap(input, options);
+  progress.Finish();
+  const auto write_start = std::chrono::steady_clock::now();
+  WriteBuiltMap(args.output, result);
+  const double write_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - write_start).count();
+
+  double forward_max = 0.0, refined_max = 0.0;
+  const double forward_rms = PositionRms(result.forward_keyframes, drive.truth, &forward_max);
+  const double refined_rms = PositionRms(result.keyframes, drive.truth, &refined_max);
+  std::error_code ec;
+  const auto size = std::filesystem::file_size(args.output, ec);
+
+  nlohmann::json j;
+  j["map"] = std::filesystem::absolute(args.output).lexically_normal().string();
+  j["drive"] = drive_root.string();
+  j["status"] = std::string(Name(result.status));
+  j["message"] = result.message;
+  j["gate_policy"] = std::string(EnumNames(GatePolicy{})[static_cast<int>(options.odometry.gate.policy)].name);
+  j["noise_name"] = noise_name;
+  j["seed"] = args.seed;
+  j["odometry_status"] = result.odometry_status;
+  nlohmann::json per_class = nlohmann::json::object();
+  for (const auto& [name, count] : result.landmarks_per_class) per_class[name] = count;
+  const SelectionCounts& sc = result.selection;
+  j["counts"] = {{"frames", result.odometry.frames},
+                 {"keyframes", static_cast<int>(result.keyframes.size())},
+                 {"landmarks", result.num_landmarks},
+                 {"landmarks_per_class", per_class},
+                 {"observations", result.num_observations},
+                 {"gps_exact", result.num_gps_exact},
+                 {"gps_interpolated", result.num_gps_interpolated},
+                 {"gps_missing", result.num_gps_missing},
+                 {"tracks", result.odometry.tracks},
+                 {"selection",
+                  {{"candidates", sc.candidates}, {"gate_rejected", sc.gate_rejected},
+                   {"too_few_keyframes", sc.too_few_keyframes},
+                   {"triangulation_failed", sc.triangulation_failed}, {"large_error", sc.large_error},
+                   {"small_angle", sc.small_angle}, {"depth_out_of_range", sc.depth_out_of_range},
+                   {"selected", sc.selected}}}};
+  const RefinementSummary& rs = result.refinement;
+  j["refinement"] = {{"ran", rs.ran}, {"rounds", rs.rounds}, {"iterations", rs.iterations},
+                     {"initial_cost", rs.initial_cost}, {"final_cost", rs.final_cost},
+                     {"termination", rs.termination}, {"brief_report", rs.brief_report},
+                     {"landmarks", rs.num_landmarks},
+                     {"reprojection_residuals", rs.num_reprojection_residuals},
+                     {"imu_residuals", rs.num_imu_residuals}, {"gps_residuals", rs.num_gps_residuals},
+                     {"outliers_removed", rs.num_outliers_removed}};
+  // Wall-clock figures: the only part of the output that differs between identical runs.
+  j["timing"] = {{"forward_s", result.forward_s}, {"refine_s", result.refine_s},
+                 {"solve_s", rs.solve_time_s}, {"write_s", write_s}, {"total_s", result.total_s + write_s}};
+  j["quality"] = {{"mean_reprojection_error_px", result.mean_reprojection_error_px},
+                  {"map_size_bytes", ec ? 0 : static_cast<std::uint64_t>(size)}};
+  j["truth_check"] = {{"keyframe_position_rms_forward_m", forward_rms},
+                      {"keyframe_position_max_forward_m", forward_max},
+                      {"keyframe_position_rms_refined_m", refined_rms},
+                      {"keyframe_position_max_refined_m", refined_max}};
+  if (args.json) {
+    std::cout << j.dump(2) << "\n";
+  } else if (!context.global.quiet) {
+    std::cerr << "map: " << j["status"].get<std::string>() << " (" << result.message << "); "
+              << result.num_landmarks << " landmarks, " << result.keyframes.size()
+              << " keyframes; keyframe RMS vs truth " << refined_rms << " m (forward "
+              << forward_rms << " m); wrote " << args.output << "\n";
+  }
+}
+
+}  // namespace
+
+void RegisterMapCommand(CLI::App& app, Context& context) {
+  MapArgs& a = context.Hold<MapArgs>();
+  CLI::App* map = AddCommand(app, "map", "Build a geo-referenced landmark map from a drive (IMU + GPS + camera)");
+  map->add_option("drive", a.drive, "Drive folder");
+  map->add_option("-o,--output", a.output, "Map file (.sqlite)");
+  map->add_option("--gate", a.gate, "off | mode | bayes (overrides odometry.gate.policy)")
+      ->check(CLI::IsMember({"off", "mode", "bayes"}));
+  map->add_option("--noise", a.noise, "Segmentation noise config (configs/noise/*.yaml); none = perfect labels");
+  map->add_option("--seed", a.seed, "Noise seed");
+  map->add_option("--config", a.config, "Mapping config (configs/mapping/default.yaml); none = defaults");
+  map->add_flag("--json", a.json, "Print one JSON object");
+  // `map info` is a subcommand (map_info_command.cpp): build only when `map` itself was asked.
+  map->callback([map, &a, &context] {
+    if (map->get_subcommands().empty()) RunMap(a, context);
+  });
+}
+
+}  // namespace semnav::cli

@@ -1,0 +1,191 @@
+// `semnav eval resection` end to end on a tiny rendered drive. The map is a test fixture
+// built from the drive's own ground truth (no map builder involved): the ORB features of two
+// frames become keyframe observations whose landmarks are back-projected with the rendered
+// depth and the true pose, classed by the ground-truth labels. Resecting the drive's frames
+// against it must recover the true camera positions; bad inputs are exit 2.
+
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <fstream>
+
+#include <OpenImageIO/imageio.h>
+#include <nlohmann/json.hpp>
+
+#include "nav/mapping/map_writer.h"
+#include "nav/tracking/tracker_options.h"
+#include "sim/drive/drive_reader.h"
+#include "test/support/process.h"
+
+namespace semnav::test {
+namespace {
+
+using Catch::Matchers::Contains;
+
+// The ci scene and a 1 s drive on it with depth, made once per test binary.
+const std::filesystem::path& Drive() {
+  static const std::filesystem::path path = [] {
+    const auto dir = TempDir("resection_cli");
+    const auto glb = dir / "ci.glb";
+    ProcessResult r = RunCommand(SemnavExe() + " scene make " +
+                                 (SourceDir() / "configs/scenes/ci.yaml").string() + " -o " +
+                                 glb.string() + " --quiet");
+    REQUIRE(r.exit_code == 0);
+    r = RunCommand(SemnavExe() + " drive " +
+                   (SourceDir() / "configs/drives/ci_winter_noon.yaml").string() +
+                   " --set duration_s=1 --set camera.width=320 --set camera.height=240"
+                   " --set output.depth=true --set scene=" + glb.string() + " -o " +
+                   (dir / "drive").string() + " --quiet");
+    INFO(r.err);
+    REQUIRE(r.exit_code == 0);
+    return dir / "drive";
+  }();
+  return path;
+}
+
+ImageF ReadDepth(const sim::Drive& drive, std::size_t i) {
+  const auto file =
+      drive.root / "mav0" / "depth0" / "data" / (std::to_string(drive.frames[i].t_ns) + ".exr");
+  auto in = OIIO::ImageInput::open(file.string());
+  REQUIRE(in);
+  ImageF depth(in->spec().width, in->spec().height);
+  REQUIRE(in->read_image(0, 0, 0, 1, OIIO::TypeDesc::FLOAT, depth.data.data()));
+  in->close();
+  return depth;
+}
+
+// Keyframes at `frames` with their true world_from_cam; one landmark per ORB feature on
+// finite depth within 60 m.
+LandmarkMap MapFromTruth(const sim::Drive& drive, const std::vector<std::size_t>& frames) {
+  LandmarkMap map;
+  map.geo_reference = {40.3486, -74.6594, 30.0};
+  map.provenance.created_by = "test/eval/cli/resection_command_test";
+  const Trajectory truth = PosesOf(drive.truth);
+  const OrbExtractor extractor(TrackerOptions{}.orb);
+  std::int64_t next_landmark = 1;
+  for (std::size_t i : frames) {
+    MapKeyframe k;
+    k.id = KeyframeId{static_cast<std::int64_t>(i)};
+    k.t_ns = drive.frames[i].t_ns;
+    k.world_from_cam = *PoseAt(truth, k.t_ns) * drive.camera.body_from_cam;
+    map.keyframes.push_back(k);
+    const Image8 labels = sim::ReadFrameLabels(drive, i);
+    const ImageF depth = ReadDepth(drive, i);
+    for (const OrbFeature& f : extractor.Extract(sim::ReadFrameImage(drive, i)).features) {
+      const int x = static_cast<int>(std::lround(f.pixel.x()));
+      const int y = static_cast<int>(std::lround(f.pixel.y()));
+      const double z = depth(x, y);
+      const auto ray = drive.camera.camera.Unproject(f.pixel);
+      if (!std::isfinite(z) || z <= 0.5 || z > 60.0 || !ray) continue;
+      MapLandmark l;
+      l.id = LandmarkId{next_landmark++};
+      l.position_in_world = k.world_from_cam * (*ray * z);
+      l.semantic_class = SemanticClassFromIndex(labels(x, y)).value_or(SemanticClass::kVoid);
+      l.label_counts.Add(l.semantic_class);
+      l.num_observations = 1;
+      map.landmarks.push_back(l);
+      MapObservation o;
+      o.landmark_id = l.id;
+      o.keyframe_id = k.id;
+      o.pixel = f.pixel;
+      o.octave = f.level;
+      o.size_px = f.size_px;
+      o.angle_deg = f.angle_deg;
+      o.label = l.semantic_class;
+      o.descriptor = f.descriptor;
+      map.observations.push_back(o);
+    }
+  }
+  return map;
+}
+
+std::string Resection(const std::string& args) {
+  return SemnavExe() + " eval resection " + args + " --gate-config " +
+         (SourceDir() / "configs/gates/mapping.yaml").string() + " --quiet";
+}
+
+TEST_CASE("eval resection: frames resected against a map of the same drive find the true pose",
+          "[cli][resection]") {
+  const sim::Drive drive = sim::ReadDrive(Drive());
+  REQUIRE(drive.frames.size() >= 20);
+  const auto map_path = TempDir("resection_cli_map") / "map.sqlite";
+  WriteLandmarkMap(map_path, MapFromTruth(drive, {0, 10}));
+
+  const std::string command = Resection(Drive().string() + " --map " + map_path.string() +
+                                        " --stride 5 --json");
+  const ProcessResult r = RunCommand(command + " --threads 2");
+  INFO(r.err);
+  REQUIRE(r.exit_code == 0);
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  // Frames 0, 5, 10, ... each within ~5 m of keyframe 0 or 10.
+  const int tested = static_cast<int>((drive.frames.size() + 4) / 5);
+  CHECK(j["frames_tested"] == tested);
+  CHECK(j["keyframes_used"] == 2);
+  CHECK(j["labels"] == "ground_truth");
+  for (const char* variant : {"without_selection", "with_selection"}) {
+    INFO(variant << ": " << j[variant].dump());
+    const nlohmann::json& v = j[variant];
+    CHECK(v["tried"] == tested);
+    CHECK(v["solved"].get<int>() + v["failed"].get<int>() == tested);
+    CHECK(v["solved"].get<int>() >= tested - 1);
+    CHECK(v["median_m"].get<double>() < 0.3);
+    CHECK(v["mean_inliers"].get<double>() >= 20.0);
+    for (const char* key : {"mean_m", "std_m", "p90_m", "max_m", "mean_matches"}) {
+      CHECK(v.contains(key));
+    }
+  }
+  CHECK(j["with_selection"]["mean_matches"].get<double>() <=
+        j["without_selection"]["mean_matches"].get<double>());
+
+  // Same inputs, one thread: the same bytes.
+  const ProcessResult one = RunCommand(command + " --threads 1");
+  REQUIRE(one.exit_code == 0);
+  CHECK(one.out == r.out);
+
+  // Noisy labels and the table output.
+  const ProcessResult noisy = RunCommand(
+      Resection(Drive().string() + " --map " + map_path.string() + " --stride 5 --noise " +
+                (SourceDir() / "configs/noise/segnet.yaml").string() + " --seed 4"));
+  INFO(noisy.err);
+  REQUIRE(noisy.exit_code == 0);
+  CHECK_THAT(noisy.out, Contains("without selection") && Contains("with selection"));
+}
+
+TEST_CASE("eval resection: bad input is one line and exit 2", "[cli][resection]") {
+  const auto dir = TempDir("resection_cli_bad");
+  const sim::Drive drive = sim::ReadDrive(Drive());
+  {
+    std::ofstream(dir / "not_a_map.sqlite") << "hello\n";
+  }
+  // A map whose only keyframe is far from the drive.
+  LandmarkMap far = MapFromTruth(drive, {0});
+  far.keyframes[0].world_from_cam.translation += Eigen::Vector3d(500.0, 0.0, 0.0);
+  WriteLandmarkMap(dir / "far.sqlite", far);
+  // The drive without its ground truth.
+  std::filesystem::copy(Drive(), dir / "no_truth", std::filesystem::copy_options::recursive);
+  std::filesystem::remove(dir / "no_truth/mav0/state_groundtruth_estimate0/data.csv");
+  WriteLandmarkMap(dir / "near.sqlite", MapFromTruth(drive, {0}));
+
+  struct Case {
+    std::string args, message;
+  };
+  const std::vector<Case> cases = {
+      {Drive().string() + " --map " + (dir / "missing.sqlite").string(), "missing.sqlite"},
+      {Drive().string() + " --map " + (dir / "not_a_map.sqlite").string(), "not_a_map.sqlite"},
+      {Drive().string() + " --map " + (dir / "far.sqlite").string(), "none of its"},
+      {(dir / "no_truth").string() + " --map " + (dir / "near.sqlite").string(), "ground truth"},
+      {(dir / "nowhere").string() + " --map " + (dir / "near.sqlite").string(), "nowhere"},
+      {Drive().string() + " --map " + (dir / "near.sqlite").string() + " --stride 0", "stride"},
+      {Drive().string() + " --map " + (dir / "near.sqlite").string() + " --set ratio=2", "ratio"},
+  };
+  for (const Case& c : cases) {
+    const ProcessResult r = RunCommand(Resection(c.args));
+    INFO(c.args << " -> " << r.err);
+    CHECK(r.exit_code == 2);
+    CHECK_THAT(r.err, Contains(c.message));
+    CHECK(std::count(r.err.begin(), r.err.end(), '\n') == 1);
+  }
+}
+
+}  // namespace
+}  // namespace semnav::test

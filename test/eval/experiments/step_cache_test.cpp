@@ -1,0 +1,206 @@
+// The step engine: content/upstream hashing, skipping done steps, redoing interrupted ones,
+// failures and skips, parallel runs (with the stub semnav of stub_semnav.h).
+
+#include "eval/experiments/step_cache.h"
+
+#include <catch2/catch.hpp>
+
+#include <filesystem>
+#include <fstream>
+
+#include "test/eval/experiments/stub_semnav.h"
+
+namespace semnav::eval {
+namespace {
+
+namespace fs = std::filesystem;
+
+void Write(const fs::path& path, const std::string& text) { std::ofstream(path) << text; }
+
+// drive (reads `config`) -> nav + eval (the odometry step), and a second drive-free step.
+StepPlan TwoStepPlan(const fs::path& config, const std::string& gate = "mode") {
+  StepPlan plan;
+  Step drive;
+  drive.kind = "drive";
+  drive.label = "drive";
+  drive.commands.push_back({{Lit("drive"), FileArg(config), Lit("-o"), OwnDir("/drive")}, "drive.log"});
+  const std::size_t d = plan.Add(drive);
+  Step odo;
+  odo.kind = "odometry";
+  odo.label = "odometry";
+  odo.commands.push_back({{Lit("nav"), InputDir(d, "/drive"), Lit("-o"), OwnDir("/run"), Lit("--gate"), Lit(gate)}, ""});
+  odo.commands.push_back({{Lit("eval"), OwnDir("/run"), Lit("--json")}, "eval.json"});
+  plan.Add(odo);
+  return plan;
+}
+
+RunStepsOptions StubOptions(const fs::path& exe, int jobs = 1) {
+  RunStepsOptions o;
+  o.jobs = jobs;
+  o.executable = exe;
+  o.common_args = {"--quiet"};
+  o.verbose = false;
+  return o;
+}
+
+}  // namespace
+
+TEST_CASE("StepPlan: a step's hash follows its config's content and its inputs' hashes", "[experiments]") {
+  const fs::path dir = test::TempDir("step_hash");
+  Write(dir / "a.yaml", "duration_s: 5\n");
+  Write(dir / "b.yaml", "duration_s: 5\n");  // same content, other path
+  const StepPlan p1 = TwoStepPlan(dir / "a.yaml");
+  const StepPlan p1_again = TwoStepPlan(dir / "a.yaml");
+  const StepPlan p1_other_path = TwoStepPlan(dir / "b.yaml");
+  CHECK(p1.steps()[0].hash == p1_again.steps()[0].hash);
+  CHECK(p1.steps()[1].hash == p1_again.steps()[1].hash);
+  CHECK(p1.steps()[0].hash == p1_other_path.steps()[0].hash);
+
+  Write(dir / "a.yaml", "duration_s: 6\n");
+  const StepPlan p2 = TwoStepPlan(dir / "a.yaml");
+  CHECK(p2.steps()[0].hash != p1.steps()[0].hash);
+  CHECK(p2.steps()[1].hash != p1.steps()[1].hash);  // downstream re-hashed too
+
+  // A change that only touches the downstream step leaves the upstream one alone.
+  const StepPlan p3 = TwoStepPlan(dir / "a.yaml", "off");
+  CHECK(p3.steps()[0].hash == p2.steps()[0].hash);
+  CHECK(p3.steps()[1].hash != p2.steps()[1].hash);
+  CHECK(p2.FolderName(1) == "odometry-" + p2.steps()[1].hash.substr(0, 16));
+
+  // Files a config reads are part of its hash.
+  Write(dir / "scene.yaml", "seed: 1\n");
+  const std::string h1 = FileArg(dir / "a.yaml", {dir / "scene.yaml"}).file_hash;
+  Write(dir / "scene.yaml", "seed: 2\n");
+  CHECK(FileArg(dir / "a.yaml", {dir / "scene.yaml"}).file_hash != h1);
+}
+
+TEST_CASE("StepPlan: identical steps are shared", "[experiments]") {
+  const fs::path dir = test::TempDir("step_share");
+  Write(dir / "a.yaml", "x: 1\n");
+  StepPlan plan;
+  Step s;
+  s.kind = "drive";
+  s.commands.push_back({{Lit("drive"), FileArg(dir / "a.yaml"), Lit("-o"), OwnDir("/drive")}, ""});
+  CHECK(plan.Add(s) == 0);
+  CHECK(plan.Add(s) == 0);
+  CHECK(plan.steps().size() == 1);
+}
+
+TEST_CASE("RunSteps: a rerun skips done steps and redoes an interrupted one", "[experiments]") {
+  const fs::path dir = test::TempDir("step_rerun");
+  const fs::path exe = test::WriteStubSemnav(dir);
+  Write(dir / "a.yaml", "x: 1\n");
+  const StepPlan plan = TwoStepPlan(dir / "a.yaml");
+  const fs::path out = dir / "out";
+
+  const RunStepsSummary first = RunSteps(plan, out, StubOptions(exe));
+  CHECK(first.ran == 2);
+  CHECK(first.spawned == 3);
+  CHECK(test::StubCalls(dir) == 3);
+  for (const StepOutcome& o : first.outcomes) CHECK(fs::exists(o.dir / "step.json"));
+  CHECK(fs::exists(first.outcomes[1].dir / "eval.json"));
+
+  const RunStepsSummary second = RunSteps(plan, out, StubOptions(exe));
+  CHECK(second.cached == 2);
+  CHECK(second.spawned == 0);
+  CHECK(test::StubCalls(dir) == 3);
+
+  // Interrupted: the folder is there (with a leftover) but step.json is not.
+  fs::remove(first.outcomes[1].dir / "step.json");
+  Write(first.outcomes[1].dir / "leftover.tmp", "half");
+  const RunStepsSummary third = RunSteps(plan, out, StubOptions(exe));
+  CHECK(third.cached == 1);
+  CHECK(third.ran == 1);
+  CHECK(third.spawned == 2);
+  CHECK_FALSE(fs::exists(first.outcomes[1].dir / "leftover.tmp"));
+  CHECK(fs::exists(first.outcomes[1].dir / "step.json"));
+
+  // A changed upstream config reruns both steps.
+  Write(dir / "a.yaml", "x: 2\n");
+  const RunStepsSummary fourth = RunSteps(TwoStepPlan(dir / "a.yaml"), out, StubOptions(exe));
+  CHECK(fourth.ran == 2);
+  CHECK(fourth.cached == 0);
+}
+
+TEST_CASE("RunSteps: a failed step is recorded, its users skipped, and retried next time", "[experiments]") {
+  const fs::path dir = test::TempDir("step_fail");
+  const fs::path exe = test::WriteStubSemnav(dir);
+  Write(dir / "a.yaml", "x: 1\n");
+  StepPlan plan = TwoStepPlan(dir / "a.yaml");
+  Step map;
+  map.kind = "map";
+  map.label = "map";
+  map.commands.push_back({{Lit("map"), InputDir(0, "/drive"), Lit("-o"), OwnDir("/map.sqlite")}, ""});
+  const std::size_t m = plan.Add(map);
+  Step loc;
+  loc.kind = "localize";
+  loc.label = "localize";
+  loc.commands.push_back({{Lit("nav"), InputDir(0, "/drive"), Lit("--map"), InputDir(m, "/map.sqlite"), Lit("-o"),
+                           OwnDir("/run")}, ""});
+  plan.Add(loc);
+  const fs::path out = dir / "out";
+
+  const RunStepsSummary first = RunSteps(plan, out, StubOptions(exe));
+  CHECK(first.ran == 2);
+  CHECK(first.failed == 1);
+  CHECK(first.skipped == 1);
+  const StepOutcome& failed = first.outcomes[m];
+  CHECK(failed.status == StepStatus::kFailed);
+  CHECK(failed.exit_code == 3);
+  CHECK(failed.message == "semnav: internal error: 'map' is not implemented yet");
+  CHECK(fs::exists(failed.dir / "failure.json"));
+  CHECK_FALSE(fs::exists(failed.dir / "step.json"));
+  CHECK(first.outcomes[m + 1].status == StepStatus::kSkipped);
+  CHECK(first.outcomes[m + 1].message == failed.message);
+  CHECK(first.outcomes[m + 1].blocked_by == "map");
+
+  const RunStepsSummary second = RunSteps(plan, out, StubOptions(exe));
+  CHECK(second.cached == 2);
+  CHECK(second.failed == 1);  // tried again
+  CHECK(second.spawned == 1);
+}
+
+TEST_CASE("RunSteps: parallel jobs give the same outcomes, and a subset runs only what it needs",
+          "[experiments]") {
+  const fs::path dir = test::TempDir("step_jobs");
+  const fs::path exe = test::WriteStubSemnav(dir);
+  Write(dir / "a.yaml", "x: 1\n");
+  StepPlan plan;
+  std::vector<std::size_t> users;
+  Step drive;
+  drive.kind = "drive";
+  drive.commands.push_back({{Lit("drive"), FileArg(dir / "a.yaml"), Lit("-o"), OwnDir("/drive")}, ""});
+  const std::size_t d = plan.Add(drive);
+  for (const char* gate : {"off", "mode", "bayes", "off2"}) {
+    Step s;
+    s.kind = "odometry";
+    s.label = gate;
+    s.commands.push_back({{Lit("nav"), InputDir(d, "/drive"), Lit("-o"), OwnDir("/run"), Lit("--gate"), Lit(gate)}, ""});
+    users.push_back(plan.Add(s));
+  }
+  RunStepsOptions subset = StubOptions(exe, 2);
+  subset.subset = {users[2]};
+  const RunStepsSummary part = RunSteps(plan, dir / "out", subset);
+  CHECK(part.ran == 2);  // the point and its drive
+  CHECK(part.outcomes[users[0]].status == StepStatus::kNotRequested);
+
+  const RunStepsSummary all = RunSteps(plan, dir / "out", StubOptions(exe, 3));
+  CHECK(all.cached == 2);
+  CHECK(all.ran == 3);
+  for (std::size_t u : users) {
+    std::ifstream in(all.outcomes[u].dir / "run" / "gate.txt");
+    std::string gate;
+    in >> gate;
+    CHECK(gate == plan.steps()[u].label);
+  }
+}
+
+TEST_CASE("ChildArgs: steps run quietly and share the cores", "[experiments]") {
+  CHECK(ChildArgs(0, 1) == std::vector<std::string>{"--quiet"});
+  CHECK(ChildArgs(3, 2) == std::vector<std::string>{"--quiet", "--threads", "3"});
+  const auto split = ChildArgs(0, 2);
+  REQUIRE(split.size() == 3);
+  CHECK(std::stoi(split[2]) >= 1);
+}
+
+}  // namespace semnav::eval
