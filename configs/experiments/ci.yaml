@@ -9,7 +9,8 @@ drives:
   ci_spring_morning: {config: ../drives/ci_spring_morning.yaml, set: [duration_s=20, output.export_labels=true]}
 noise:
   segnet: {file: ../noise/segnet.yaml}
-odometry_config: ../odometry/default.yaml
+# odometry_config is passed to every nav step, also `nav --map`, whose config has another
+# layout (configs/localization/default.yaml): left out, so each step uses its own defaults.
 seeds: [1]
 selection: {without: off, with: mode}
 tables: [segmentation, resection, gps_denied, odometry]

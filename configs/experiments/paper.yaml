@@ -12,7 +12,8 @@ drives:
 noise:
   segnet: {file: ../noise/segnet.yaml}
   segnet_lowrank: {file: ../noise/segnet_lowrank.yaml}
-odometry_config: ../odometry/default.yaml
+# odometry_config is passed to every nav step, also `nav --map`, whose config has another
+# layout (configs/localization/default.yaml): left out, so each step uses its own defaults.
 seeds: [1]
 selection: {without: off, with: mode}
 tables: [segmentation, resection, gps_denied, odometry]
