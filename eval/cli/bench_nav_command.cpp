@@ -52,10 +52,8 @@ void BenchNav(const BenchNavArgs& a, const Context& context) {
     }
   }
   options.Validate();
-  std::optional<sim::SegmentationNoise> noise;
-  if (!a.noise.empty()) {
-    noise.emplace(ReadOptions<sim::SegmentationNoiseOptions>(ConfigDocument::FromFile(a.noise)), a.seed);
-  }
+  const LabelNoise label_noise = LoadLabelNoise(a.noise, a.seed);
+  const std::optional<sim::SegmentationNoise>& noise = label_noise.model;
   const NavDrive input = LoadNavDrive(std::filesystem::absolute(a.drive).lexically_normal());
   const CameraRig rig{input.drive.camera.camera, input.drive.camera.body_from_cam};
   VisualInertialOdometry vio(options, rig, input.gravity_in_world_m_s2,

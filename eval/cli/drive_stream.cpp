@@ -6,6 +6,7 @@
 #include <GeographicLib/NormalGravity.hpp>
 
 #include "eval/cli/progress.h"
+#include "nav/core/config.h"
 #include "nav/core/errors.h"
 
 namespace semnav::cli {
@@ -29,6 +30,15 @@ std::optional<std::pair<double, double>> GravityPlace(const sim::Drive& drive) {
 }
 
 }  // namespace
+
+LabelNoise LoadLabelNoise(const std::string& path, std::uint64_t seed) {
+  LabelNoise out;
+  if (path.empty()) return out;
+  const auto options = ReadOptions<sim::SegmentationNoiseOptions>(ConfigDocument::FromFile(path));
+  out.model.emplace(options, seed);
+  out.name = options.name;
+  return out;
+}
 
 NavDrive LoadNavDrive(const std::filesystem::path& root) {
   NavDrive out;

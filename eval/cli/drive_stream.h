@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <functional>
 #include <optional>
+#include <string>
 
 #include <Eigen/Core>
 
@@ -27,6 +28,15 @@ struct NavDrive {
   // applies its configured perturbation, InitialStateFrom).
   NavState reference;
 };
+
+/// The label-noise model standing for a segmentation network: none (perfect labels, name
+/// "none") when `path` is empty, else the model of that config file (configs/noise/*.yaml)
+/// seeded with `seed`. InputError for a missing or malformed file.
+struct LabelNoise {
+  std::optional<sim::SegmentationNoise> model;
+  std::string name = "none";
+};
+LabelNoise LoadLabelNoise(const std::string& path, std::uint64_t seed);
 
 /// Reads the drive at `root` (sim::ReadDrive). InputError, naming the folder, when it has no
 /// ground truth, no camera frames or no geo-reference for gravity.

@@ -24,6 +24,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include "eval/cli/app.h"
+#include "eval/cli/drive_stream.h"
 #include "eval/cli/progress.h"
 #include "eval/doctor/doctor.h"
 #include "nav/core/errors.h"
@@ -141,14 +142,9 @@ void RunMap(const MapArgs& args, const Context& context) {
   }
   options.Validate();
 
-  std::optional<sim::SegmentationNoise> noise;
-  std::string noise_name = "none";
-  if (!args.noise.empty()) {
-    const auto noise_options =
-        ReadOptions<sim::SegmentationNoiseOptions>(ConfigDocument::FromFile(args.noise));
-    noise.emplace(noise_options, args.seed);
-    noise_name = noise_options.name;
-  }
+  const LabelNoise label_noise = LoadLabelNoise(args.noise, args.seed);
+  const std::optional<sim::SegmentationNoise>& noise = label_noise.model;
+  const std::string& noise_name = label_noise.name;
 
   const std::filesystem::path drive_root = std::filesystem::absolute(args.drive).lexically_normal();
   if (!std::filesystem::is_directory(drive_root)) {

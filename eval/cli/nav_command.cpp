@@ -142,14 +142,9 @@ void RunNavMap(const NavArgs& args, const Context& context) {
   const std::filesystem::path map_path = std::filesystem::absolute(args.map).lexically_normal();
   auto map = std::make_unique<MapSource>(map_path, std::nullopt);
 
-  std::optional<sim::SegmentationNoise> noise;
-  std::string noise_name = "none";
-  if (!args.noise.empty()) {
-    const auto noise_options =
-        ReadOptions<sim::SegmentationNoiseOptions>(ConfigDocument::FromFile(args.noise));
-    noise.emplace(noise_options, args.seed);
-    noise_name = noise_options.name;
-  }
+  const LabelNoise label_noise = LoadLabelNoise(args.noise, args.seed);
+  const std::optional<sim::SegmentationNoise>& noise = label_noise.model;
+  const std::string& noise_name = label_noise.name;
   const std::filesystem::path drive_root = std::filesystem::absolute(args.drive).lexically_normal();
   const NavDrive nav_drive = LoadNavDrive(drive_root);
   const sim::Drive& drive = nav_drive.drive;
@@ -280,14 +275,9 @@ void RunNav(const NavArgs& args, const Context& context) {
   }
   options.Validate();
 
-  std::optional<sim::SegmentationNoise> noise;
-  std::string noise_name = "none";
-  if (!args.noise.empty()) {
-    const auto noise_options =
-        ReadOptions<sim::SegmentationNoiseOptions>(ConfigDocument::FromFile(args.noise));
-    noise.emplace(noise_options, args.seed);
-    noise_name = noise_options.name;
-  }
+  const LabelNoise label_noise = LoadLabelNoise(args.noise, args.seed);
+  const std::optional<sim::SegmentationNoise>& noise = label_noise.model;
+  const std::string& noise_name = label_noise.name;
 
   const std::filesystem::path drive_root = std::filesystem::absolute(args.drive).lexically_normal();
   const sim::Drive drive = sim::ReadDrive(drive_root);
