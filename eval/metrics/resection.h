@@ -82,7 +82,7 @@ struct ResectionFeature {
 /// One map landmark as seen by the chosen keyframe: its stored observation's descriptor and
 /// the landmark's position and class.
 struct ResectionCandidate {
-  LandmarkId landmark_id;
+  MapLandmarkId landmark_id;
   Eigen::Vector3d position_in_world = Eigen::Vector3d::Zero();  // ENU [m]
   SemanticClass semantic_class = SemanticClass::kVoid;          // the map's class (label mode)
   MapDescriptor descriptor{};  // of the keyframe's observation

@@ -10,8 +10,8 @@
 // LocalCartesian), so world_from_map is one Rigid3d. Poses passed in and landmarks returned
 // are in the world frame.
 //
-// This header deliberately does not include nav/mapping headers (their LandmarkId is a
-// different type from nav/estimation's), so it can be used next to the smoother.
+// The map store's types (nav/mapping/landmark_map.h) stay behind the pimpl: the matcher
+// and the smoother see only MapCandidate.
 // Errors: a missing, corrupt or foreign map file throws InputError naming the file (at
 // construction, or on the query that reads a corrupt page).
 

@@ -27,9 +27,9 @@
 namespace semnav {
 
 /// Identity of a map landmark (the `landmarks.id` column). Any int64 value is allowed.
-struct LandmarkId {
+struct MapLandmarkId {
   std::int64_t value = -1;
-  auto operator<=>(const LandmarkId&) const = default;
+  auto operator<=>(const MapLandmarkId&) const = default;
 };
 
 /// Identity of a map keyframe (the `keyframes.id` column).
@@ -61,7 +61,7 @@ Geodetic EnuToGeodetic(const MapGeoReference& origin, const Eigen::Vector3d& p_i
 
 /// One 3D landmark of the map.
 struct MapLandmark {
-  LandmarkId id;
+  MapLandmarkId id;
   Eigen::Vector3d position_in_world = Eigen::Vector3d::Zero();  // ENU [m], finite
   // Marginal covariance of the position, ENU [m^2]; symmetric, finite (stored as its upper
   // triangle). Zero when the estimator gave none.
@@ -91,7 +91,7 @@ struct MapKeyframe {
 
 /// One 2D observation of a landmark in a keyframe (at most one per pair).
 struct MapObservation {
-  LandmarkId landmark_id;
+  MapLandmarkId landmark_id;
   KeyframeId keyframe_id;
   Eigen::Vector2d pixel = Eigen::Vector2d::Zero();  // distorted image coordinates [px]
   int octave = 0;           // ORB pyramid level the keypoint was detected at, >= 0 [-]

@@ -20,7 +20,8 @@
 #include "nav/estimation/prior_factor.h"
 #include "nav/estimation/reprojection_factor.h"
 #include "nav/estimation/triangulation.h"
-#include "nav/mapping/internal/map_assembly.h"
+#include "nav/mapping/landmark_map.h"
+#include "nav/mapping/map_writer.h"
 #include "nav/semantic/gate.h"
 #include "nav/tracking/orb_extractor.h"
 
@@ -610,22 +611,21 @@ MapBuildResult BuildLandmarkMap(const MapBuildInput& input, const MappingOptions
   result.refine_s = SecondsSince(refine_start);
 
   // ---- 3. selection and the map ----
-  mapping_internal::MapDraft draft;
-  draft.lat_deg = input.origin.lat_deg;
-  draft.lon_deg = input.origin.lon_deg;
-  draft.h_m = input.origin.h_m;
-  draft.source_drive = input.source_drive;
-  draft.config_yaml = result.config_yaml;
-  draft.semnav_version = input.semnav_version;
-  draft.gate_policy = PolicyName(options.odometry.gate.policy);
-  draft.created_by = input.created_by;
-  draft.extra = input.extra_metadata;
-  draft.extra["landmark_covariance"] =
+  auto map = std::make_shared<LandmarkMap>();
+  map->geo_reference = {input.origin.lat_deg, input.origin.lon_deg, input.origin.h_m};
+  MapProvenance& provenance = map->provenance;
+  provenance.source_drive = input.source_drive;
+  provenance.config_yaml = result.config_yaml;
+  provenance.semnav_version = input.semnav_version;
+  provenance.gate_policy = PolicyName(options.odometry.gate.policy);
+  provenance.created_by = input.created_by;
+  provenance.extra = input.extra_metadata;
+  provenance.extra["landmark_covariance"] =
       "inverse of the 3x3 reprojection information with keyframe poses fixed (conditional)";
   std::vector<Rigid3d> world_from_cam;
   for (int k = 0; k < num_kf; ++k) {
     world_from_cam.push_back(result.keyframes[static_cast<std::size_t>(k)].world_from_body * body_from_cam);
-    draft.keyframes.push_back({k, kf_t[static_cast<std::size_t>(k)], world_from_cam.back()});
+    map->keyframes.push_back({KeyframeId{k}, kf_t[static_cast<std::size_t>(k)], world_from_cam.back()});
   }
   const double sigma = options.refinement.pixel_sigma_px;
   double error_sum = 0.0;
@@ -683,8 +683,8 @@ MapBuildResult BuildLandmarkMap(const MapBuildInput& input, const MappingOptions
       continue;
     }
     ++result.selection.selected;
-    mapping_internal::DraftLandmark l;
-    l.id = c.track_id;
+    MapLandmark l;
+    l.id = MapLandmarkId{c.track_id};
     l.position_in_world = p;
     const Eigen::LDLT<Eigen::Matrix3d> ldlt(information);
     if (ldlt.info() == Eigen::Success && ldlt.isPositive() &&
@@ -703,27 +703,27 @@ MapBuildResult BuildLandmarkMap(const MapBuildInput& input, const MappingOptions
                                    static_cast<int>(inliers.size())});
     l.mean_reprojection_error_px = mean_error;
     l.triangulation_angle_deg = angle_deg;
-    draft.landmarks.push_back(l);
+    map->landmarks.push_back(l);
     ++result.landmarks_per_class[std::string(Name(l.semantic_class))];
     error_sum += mean_error;
     for (const LandmarkObs* o : inliers) {
-      mapping_internal::DraftObservation d;
-      d.landmark_id = c.track_id;
-      d.keyframe_id = o->keyframe;
+      MapObservation d;
+      d.landmark_id = MapLandmarkId{c.track_id};
+      d.keyframe_id = KeyframeId{o->keyframe};
       d.pixel = o->record->pixel;
       d.octave = o->record->octave;
       d.size_px = o->record->size_px;
       d.angle_deg = o->record->angle_deg;
       d.label = o->record->label;
       d.descriptor = o->record->descriptor;
-      draft.observations.push_back(d);
+      map->observations.push_back(d);
     }
   }
-  result.num_landmarks = static_cast<int>(draft.landmarks.size());
-  result.num_observations = static_cast<std::int64_t>(draft.observations.size());
+  result.num_landmarks = static_cast<int>(map->landmarks.size());
+  result.num_observations = static_cast<std::int64_t>(map->observations.size());
   result.mean_reprojection_error_px =
       result.num_landmarks > 0 ? error_sum / static_cast<double>(result.num_landmarks) : 0.0;
-  result.map = mapping_internal::AssembleLandmarkMap(draft);
+  result.map = std::move(map);
 
   if (!refined) {
     result.status = MapBuildStatus::kNotRefined;
@@ -745,7 +745,7 @@ MapBuildResult BuildLandmarkMap(const MapBuildInput& input, const MappingOptions
 
 void WriteBuiltMap(const std::filesystem::path& path, const MapBuildResult& result) {
   if (!result.map) throw InternalError("WriteBuiltMap: the result holds no map");
-  mapping_internal::WriteAssembledMap(path, *result.map);
+  WriteLandmarkMap(path, *result.map);
 }
 
 }  // namespace semnav

@@ -43,13 +43,11 @@
 #include "nav/core/measurements.h"
 #include "nav/estimation/nav_state.h"
 #include "nav/estimation/smoother.h"
+#include "nav/mapping/landmark_map.h"
 #include "nav/mapping/mapping_options.h"
 #include "nav/odometry/visual_inertial_odometry.h"
 
 namespace semnav {
-
-// nav/mapping/landmark_map.h (not included: see nav/mapping/internal/map_assembly.h).
-struct LandmarkMap;
 
 /// WGS84 origin of the world ENU frame (the scene's geo-reference).
 struct MapOrigin {

@@ -255,7 +255,7 @@ std::int64_t MapReader::NumKeyframes() const {
   return impl_->ScalarInt("SELECT COUNT(*) FROM keyframes");
 }
 
-std::optional<MapLandmark> MapReader::Landmark(LandmarkId id) const {
+std::optional<MapLandmark> MapReader::Landmark(MapLandmarkId id) const {
   Statement& s = *impl_->landmark_by_id;
   s.BindInt(1, id.value);
   std::optional<MapLandmark> out;
@@ -326,7 +326,7 @@ std::vector<MapLandmark> MapReader::LandmarksInFrustum(const Rigid3d& world_from
   });
 }
 
-std::vector<MapObservation> MapReader::ObservationsOf(LandmarkId id) const {
+std::vector<MapObservation> MapReader::ObservationsOf(MapLandmarkId id) const {
   Statement& s = *impl_->observations_of;
   s.BindInt(1, id.value);
   std::vector<MapObservation> out;

@@ -62,7 +62,7 @@ class MapReader {
   std::int64_t NumKeyframes() const;
 
   /// One landmark, or nullopt when the id is not in the map.
-  std::optional<MapLandmark> Landmark(LandmarkId id) const;
+  std::optional<MapLandmark> Landmark(MapLandmarkId id) const;
 
   /// Landmarks with |p - center| <= radius_m (world ENU, metres), sorted by id: an R*Tree box
   /// query refined by the exact distance. radius_m must be finite and >= 0 (InternalError).
@@ -82,7 +82,7 @@ class MapReader {
                                               double max_depth_m) const;
 
   /// The stored observations (pixel, descriptor, label) of one landmark, by keyframe id.
-  std::vector<MapObservation> ObservationsOf(LandmarkId id) const;
+  std::vector<MapObservation> ObservationsOf(MapLandmarkId id) const;
 
   /// The stored observations made in one keyframe, by landmark id.
   std::vector<MapObservation> ObservationsIn(KeyframeId id) const;

@@ -238,9 +238,9 @@ void WriteContent(const std::filesystem::path& tmp, sqlite3* db, const std::file
   const auto observations = SortedBy(map.observations, [](const MapObservation& o) {
     return std::pair(o.landmark_id, o.keyframe_id);
   });
-  auto has_landmark = [&](LandmarkId id) {
+  auto has_landmark = [&](MapLandmarkId id) {
     const auto it = std::lower_bound(landmarks.begin(), landmarks.end(), id,
-                                     [](const MapLandmark* l, LandmarkId v) { return l->id < v; });
+                                     [](const MapLandmark* l, MapLandmarkId v) { return l->id < v; });
     return it != landmarks.end() && (*it)->id == id;
   };
   auto has_keyframe = [&](KeyframeId id) {

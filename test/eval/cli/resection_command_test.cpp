@@ -78,7 +78,7 @@ LandmarkMap MapFromTruth(const sim::Drive& drive, const std::vector<std::size_t>
       const auto ray = drive.camera.camera.Unproject(f.pixel);
       if (!std::isfinite(z) || z <= 0.5 || z > 60.0 || !ray) continue;
       MapLandmark l;
-      l.id = LandmarkId{next_landmark++};
+      l.id = MapLandmarkId{next_landmark++};
       l.position_in_world = k.world_from_cam * (*ray * z);
       l.semantic_class = SemanticClassFromIndex(labels(x, y)).value_or(SemanticClass::kVoid);
       l.label_counts.Add(l.semantic_class);

@@ -102,7 +102,7 @@ Scene MakeScene(const SceneSpec& spec) {
     const auto pixel = s.camera.Project(cam_from_world * seen_at_in_world);
     if (!pixel) return;
     ResectionCandidate c;
-    c.landmark_id = LandmarkId{next_id++};
+    c.landmark_id = MapLandmarkId{next_id++};
     c.position_in_world = map_position;
     c.semantic_class = map_class;
     c.descriptor = RandomDescriptor(r);
@@ -138,7 +138,7 @@ Scene MakeScene(const SceneSpec& spec) {
   for (int i = 0; i < spec.num_unseen; ++i) {
     RandomSequence r = stream.Child("unseen").At(static_cast<std::uint64_t>(i));
     ResectionCandidate c;
-    c.landmark_id = LandmarkId{next_id++};
+    c.landmark_id = MapLandmarkId{next_id++};
     c.position_in_world = PointInView(s, r, 4.0, 40.0);
     c.semantic_class = SemanticClass::kBuilding;
     c.descriptor = RandomDescriptor(r);

@@ -22,7 +22,7 @@ void WriteMapFile(const std::filesystem::path& path, const GeoOrigin& origin,
   for (std::size_t i = 0; i < points.size(); ++i) {
     const MapPoint& p = points[i];
     MapLandmark l;
-    l.id = LandmarkId{static_cast<std::int64_t>(i + 1)};
+    l.id = MapLandmarkId{static_cast<std::int64_t>(i + 1)};
     l.position_in_world = p.p_in_world;
     l.covariance_m2 = p.cov_m2;
     l.semantic_class = p.semantic_class;

@@ -1,7 +1,6 @@
 #pragma once
-// Writes a landmark map file for the localization tests from plain values. nav/mapping's
-// LandmarkId and nav/estimation's cannot meet in one translation unit, so this header names
-// neither; map_file_writer.cpp sees only the map store's headers.
+// Writes a landmark map file for the localization tests from plain points and keyframes
+// (ids assigned in order), through nav/mapping's WriteLandmarkMap.
 
 #include <cstdint>
 #include <filesystem>

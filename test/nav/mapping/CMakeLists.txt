@@ -9,5 +9,5 @@ target_link_libraries(test_nav_mapping_info_cli PRIVATE nlohmann_json::nlohmann_
 add_dependencies(test_nav_mapping_info_cli semnav)
 
 # Map building (nav/mapping/map_builder.h) on the synthetic odometry drive.
-semnav_test(nav/mapping/builder SOURCES map_builder_test.cpp map_readback.cpp DEPS nav/mapping)
+semnav_test(nav/mapping/builder SOURCES map_builder_test.cpp DEPS nav/mapping)
 target_link_libraries(test_nav_mapping_builder PRIVATE semnav_dep_geographiclib)

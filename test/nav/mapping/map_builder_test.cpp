@@ -1,16 +1,18 @@
 #include "nav/mapping/map_builder.h"
 
+#include <algorithm>
 #include <cstdlib>
 #include <filesystem>
 #include <string>
 #include <unistd.h>
 
+#include <Eigen/Cholesky>
 #include <GeographicLib/LocalCartesian.hpp>
 #include <catch2/catch.hpp>
 
 #include "nav/core/errors.h"
+#include "nav/mapping/map_reader.h"
 #include "nav/semantic/gate.h"
-#include "test/nav/mapping/map_readback.h"
 #include "test/nav/odometry/synthetic_drive.h"
 
 namespace semnav {
@@ -157,17 +159,29 @@ TEST_CASE("BuildLandmarkMap: the written map reads back with descriptors", "[map
   const MapBuildResult& r = Built(GatePolicy::kMode);
   const std::filesystem::path path = TempPath("mode.sqlite");
   WriteBuiltMap(path, r);
-  const test::MapReadBack back = test::ReadBackMap(path);
-  CHECK(back.num_landmarks == r.num_landmarks);
-  CHECK(back.num_keyframes == static_cast<std::int64_t>(r.keyframes.size()));
-  CHECK(back.num_observations == r.num_observations);
-  CHECK(back.num_observations >= 3 * back.num_landmarks);
-  CHECK(back.observations_with_descriptor == back.num_observations);
-  CHECK(back.landmarks_with_covariance == back.num_landmarks);
-  CHECK(back.gate_policy == "mode");
-  CHECK(back.config_yaml.find("refinement:") != std::string::npos);
-  CHECK(back.landmarks_per_class.count("Road") == 0);
-  CHECK(back.max_landmark_error_px <= 2.0);
+  const MapReader reader(path);
+  const LandmarkMap map = reader.ReadAll();
+  const MapStats stats = reader.Stats();
+  CHECK(stats.num_landmarks == r.num_landmarks);
+  CHECK(stats.num_keyframes == static_cast<std::int64_t>(r.keyframes.size()));
+  CHECK(stats.num_observations == r.num_observations);
+  CHECK(stats.num_observations >= 3 * stats.num_landmarks);
+  CHECK(map == *r.map);
+  std::int64_t with_descriptor = 0, with_covariance = 0;
+  double max_error_px = 0.0;
+  for (const MapObservation& o : map.observations) {
+    with_descriptor += std::any_of(o.descriptor.begin(), o.descriptor.end(), [](std::uint8_t b) { return b != 0; });
+  }
+  for (const MapLandmark& l : map.landmarks) {
+    with_covariance += Eigen::LLT<Eigen::Matrix3d>(l.covariance_m2).info() == Eigen::Success;
+    max_error_px = std::max(max_error_px, l.mean_reprojection_error_px);
+  }
+  CHECK(with_descriptor == stats.num_observations);
+  CHECK(with_covariance == stats.num_landmarks);
+  CHECK(reader.provenance().gate_policy == "mode");
+  CHECK(reader.provenance().config_yaml.find("refinement:") != std::string::npos);
+  CHECK(stats.landmarks_per_class.count("Road") == 0);
+  CHECK(max_error_px <= 2.0);
   std::filesystem::remove_all(path.parent_path());
 }
 

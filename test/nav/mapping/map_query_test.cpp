@@ -133,9 +133,9 @@ TEST_CASE("MapReader: observations per landmark and per keyframe, keyframe looku
     REQUIRE(reader.Keyframe(k.id).has_value());
     CHECK(*reader.Keyframe(k.id) == k);
   }
-  CHECK_FALSE(reader.Landmark(LandmarkId{1001}).has_value());
+  CHECK_FALSE(reader.Landmark(MapLandmarkId{1001}).has_value());
   CHECK_FALSE(reader.Keyframe(KeyframeId{11}).has_value());
-  CHECK(reader.ObservationsOf(LandmarkId{1001}).empty());
+  CHECK(reader.ObservationsOf(MapLandmarkId{1001}).empty());
   std::vector<MapKeyframe> visited;
   reader.ForEachKeyframe([&](const MapKeyframe& k) { visited.push_back(k); });
   CHECK(visited == f.map.keyframes);

@@ -50,7 +50,7 @@ inline LandmarkMap MakeSyntheticMap(const SyntheticMapSpec& spec = {}) {
   for (int i = 0; i < spec.num_landmarks; ++i) {
     RandomSequence r = lm_stream.At(static_cast<std::uint64_t>(i));
     MapLandmark l;
-    l.id = LandmarkId{1000 + 3 * i};
+    l.id = MapLandmarkId{1000 + 3 * i};
     l.position_in_world = {r.Uniform(-200.0, 200.0), r.Uniform(-120.0, 120.0),
                            r.Uniform(-1.0, 25.0)};
     Eigen::Matrix3d a;
