@@ -1,6 +1,7 @@
 #include "eval/cli/drive_stream.h"
 
 #include <chrono>
+#include <cmath>
 #include <utility>
 
 #include <GeographicLib/NormalGravity.hpp>
@@ -63,11 +64,50 @@ NavDrive LoadNavDrive(const std::filesystem::path& root) {
   return out;
 }
 
+std::optional<GatePolicy> GateFlag(const std::string& name) {
+  if (name.empty()) return std::nullopt;
+  for (const auto& entry : EnumNames(GatePolicy{})) {
+    if (entry.name == name) return entry.value;
+  }
+  throw InputError("--gate " + name + ": expected off, mode or bayes");
+}
+
+std::optional<GeoOrigin> SceneGeoReference(const sim::Drive& drive) {
+  const nlohmann::json& m = drive.manifest;
+  if (!m.is_object() || !m.contains("scene") || !m["scene"].is_object()) return std::nullopt;
+  const nlohmann::json& scene = m["scene"];
+  if (!scene.contains("geo_reference") || !scene["geo_reference"].is_object()) return std::nullopt;
+  const nlohmann::json& g = scene["geo_reference"];
+  for (const char* key : {"lat_deg", "lon_deg", "h_m"}) {
+    if (!g.contains(key) || !g[key].is_number()) return std::nullopt;
+  }
+  const GeoOrigin o{g["lat_deg"].get<double>(), g["lon_deg"].get<double>(), g["h_m"].get<double>()};
+  if (!(std::abs(o.lat_deg) <= 90.0) || !(std::abs(o.lon_deg) <= 180.0) || !std::isfinite(o.h_m)) {
+    throw InputError((drive.root / "manifest.json").string() + ": scene.geo_reference out of range");
+  }
+  return o;
+}
+
+CameraFrame ReadNavFrame(const sim::Drive& drive, std::size_t i,
+                         const std::optional<sim::SegmentationNoise>& noise) {
+  CameraFrame frame;
+  frame.t_ns = drive.frames[i].t_ns;
+  frame.image = sim::ReadFrameImage(drive, i);
+  Image8 truth_labels = sim::ReadFrameLabels(drive, i);
+  if (noise) {
+    const bool have_instances =
+        std::filesystem::is_directory(drive.root / "mav0" / "instance0" / "data");
+    const Image16 instances = have_instances ? sim::ReadFrameInstances(drive, i) : Image16();
+    frame.labels = noise->Apply(truth_labels, instances, static_cast<std::int64_t>(i));
+  } else {
+    frame.labels = std::move(truth_labels);
+  }
+  return frame;
+}
+
 double StreamDrive(const sim::Drive& drive, const std::optional<sim::SegmentationNoise>& noise,
                    bool quiet, std::int64_t max_frames,
                    const std::function<void(SensorEvent)>& add) {
-  const bool have_instances =
-      std::filesystem::is_directory(drive.root / "mav0" / "instance0" / "data");
   const std::size_t num_frames =
       max_frames >= 0 ? std::min(drive.frames.size(), static_cast<std::size_t>(max_frames))
                       : drive.frames.size();
@@ -78,16 +118,7 @@ double StreamDrive(const sim::Drive& drive, const std::optional<sim::Segmentatio
     const std::int64_t t = drive.frames[i].t_ns;
     while (k_imu < drive.imu.size() && drive.imu[k_imu].t_ns <= t) add(drive.imu[k_imu++]);
     const auto io_start = std::chrono::steady_clock::now();
-    CameraFrame frame;
-    frame.t_ns = t;
-    frame.image = sim::ReadFrameImage(drive, i);
-    Image8 truth_labels = sim::ReadFrameLabels(drive, i);
-    if (noise) {
-      const Image16 instances = have_instances ? sim::ReadFrameInstances(drive, i) : Image16();
-      frame.labels = noise->Apply(truth_labels, instances, static_cast<std::int64_t>(i));
-    } else {
-      frame.labels = std::move(truth_labels);
-    }
+    CameraFrame frame = ReadNavFrame(drive, i, noise);
     io_ms += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - io_start).count();
     add(std::move(frame));
     progress.Update(static_cast<std::int64_t>(i + 1));

@@ -13,6 +13,8 @@
 
 #include "nav/core/measurements.h"
 #include "nav/estimation/nav_state.h"
+#include "nav/localization/map_source.h"
+#include "nav/semantic/gate_options.h"
 #include "sim/drive/drive_reader.h"
 #include "sim/segmentation/segmentation_noise.h"
 
@@ -41,6 +43,20 @@ LabelNoise LoadLabelNoise(const std::string& path, std::uint64_t seed);
 /// Reads the drive at `root` (sim::ReadDrive). InputError, naming the folder, when it has no
 /// ground truth, no camera frames or no geo-reference for gravity.
 NavDrive LoadNavDrive(const std::filesystem::path& root);
+
+/// The policy named by a `--gate off|mode|bayes` flag (CLI11 checked the name); nullopt for
+/// "" (the flag not given: the config's policy stays).
+std::optional<GatePolicy> GateFlag(const std::string& name);
+
+/// The drive's scene geo-reference (manifest.json scene.geo_reference {lat_deg, lon_deg,
+/// h_m}), the origin of its world ENU frame; nullopt when the manifest has none, InputError
+/// when it is out of range.
+std::optional<GeoOrigin> SceneGeoReference(const sim::Drive& drive);
+
+/// Frame `i` of the drive as nav sees it: the image and the ground-truth labels with `noise`
+/// applied (perfect labels without it).
+CameraFrame ReadNavFrame(const sim::Drive& drive, std::size_t i,
+                         const std::optional<sim::SegmentationNoise>& noise);
 
 /// Hands the drive's IMU samples and camera frames to `add` merged by time (at equal stamps
 /// IMU first, so a frame sees the inertial data up to its stamp). Frame labels are the

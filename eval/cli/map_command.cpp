@@ -19,7 +19,6 @@
 #include <optional>
 #include <sstream>
 
-#include <GeographicLib/NormalGravity.hpp>
 #include <nlohmann/json.hpp>
 #include <yaml-cpp/yaml.h>
 
@@ -41,31 +40,6 @@ struct MapArgs {
   std::uint64_t seed = 0;
   bool json = false;
 };
-
-// manifest.json scene.geo_reference {lat_deg, lon_deg, h_m}: the origin of the drive's world
-// ENU frame.
-MapOrigin GeoReferenceOf(const sim::Drive& drive) {
-  const nlohmann::json& m = drive.manifest;
-  const std::string where = (drive.root / "manifest.json").string();
-  if (!m.contains("scene") || !m["scene"].is_object() || !m["scene"].contains("geo_reference")) {
-    throw InputError(where + ": no scene.geo_reference (the origin of the world ENU frame)");
-  }
-  const nlohmann::json& g = m["scene"]["geo_reference"];
-  MapOrigin o;
-  const auto number = [&](const char* key) {
-    if (!g.is_object() || !g.contains(key) || !g[key].is_number()) {
-      throw InputError(where + ": scene.geo_reference." + key + ": expected a number");
-    }
-    return g[key].get<double>();
-  };
-  o.lat_deg = number("lat_deg");
-  o.lon_deg = number("lon_deg");
-  o.h_m = number("h_m");
-  if (!(std::abs(o.lat_deg) <= 90.0) || !(std::abs(o.lon_deg) <= 180.0) || !std::isfinite(o.h_m)) {
-    throw InputError(where + ": scene.geo_reference out of range");
-  }
-  return o;
-}
 
 // mav0/gps0/sensor.yaml lever_arm_m: the antenna in the body frame [m].
 Eigen::Vector3d LeverArmOf(const sim::Drive& drive) {
@@ -135,11 +109,7 @@ void RunMap(const MapArgs& args, const Context& context) {
                                            : ConfigDocument::FromFile(args.config);
   doc.ApplyOverrides(context.Overrides());
   MappingOptions options = ReadMappingOptions(doc);
-  if (!args.gate.empty()) {
-    for (const auto& entry : EnumNames(GatePolicy{})) {
-      if (entry.name == args.gate) options.odometry.gate.policy = entry.value;
-    }
-  }
+  if (const auto policy = GateFlag(args.gate)) options.odometry.gate.policy = *policy;
   options.Validate();
 
   const LabelNoise label_noise = LoadLabelNoise(args.noise, args.seed);
@@ -147,48 +117,27 @@ void RunMap(const MapArgs& args, const Context& context) {
   const std::string& noise_name = label_noise.name;
 
   const std::filesystem::path drive_root = std::filesystem::absolute(args.drive).lexically_normal();
-  if (!std::filesystem::is_directory(drive_root)) {
-    throw InputError(args.drive + ": no such drive folder");
-  }
-  const sim::Drive drive = sim::ReadDrive(drive_root);
-  if (drive.truth.empty()) throw InputError(args.drive + ": the drive has no ground truth to start from");
-  if (drive.frames.empty()) throw InputError(args.drive + ": the drive has no camera frames");
+  const NavDrive nav_drive = LoadNavDrive(drive_root);
+  const sim::Drive& drive = nav_drive.drive;
   if (options.gps.enabled && drive.gps.empty()) {
     throw InputError(args.drive + ": the drive has no GPS fixes (mav0/gps0/data.csv); "
                      "geo-referenced mapping needs GPS");
   }
+  const std::optional<GeoOrigin> origin = SceneGeoReference(drive);
+  if (!origin) {
+    throw InputError(args.drive + "/manifest.json: no scene.geo_reference {lat_deg, lon_deg, h_m} "
+                     "(the origin of the map's ENU frame)");
+  }
   MapBuildInput input;
-  input.origin = GeoReferenceOf(drive);
+  input.origin = {origin->lat_deg, origin->lon_deg, origin->h_m};
   input.gps_lever_arm_in_body_m = drive.gps.empty() ? Eigen::Vector3d::Zero() : LeverArmOf(drive);
-  double gamma_north = 0.0, gamma_up = 0.0;
-  GeographicLib::NormalGravity::WGS84().Gravity(input.origin.lat_deg, input.origin.h_m, gamma_north,
-                                                gamma_up);
-  input.gravity_in_world_m_s2 = Eigen::Vector3d(0.0, gamma_north, gamma_up);
+  input.gravity_in_world_m_s2 = nav_drive.gravity_in_world_m_s2;
   input.rig = CameraRig{drive.camera.camera, drive.camera.body_from_cam};
-  const StampedState& first = drive.truth.front();
-  input.reference_initial.t_ns = first.t_ns;
-  input.reference_initial.world_from_body = first.world_from_body;
-  input.reference_initial.v_in_world_m_s = first.v_world_m_s;
-  input.reference_initial.gyro_bias_rad_s = first.gyro_bias_rad_s;
-  input.reference_initial.accel_bias_m_s2 = first.accel_bias_m_s2;
+  input.reference_initial = nav_drive.reference;
   input.imu = drive.imu;
   input.gps = drive.gps;
   for (const sim::DriveFrame& f : drive.frames) input.frame_t_ns.push_back(f.t_ns);
-  const bool have_instances =
-      std::filesystem::is_directory(drive.root / "mav0" / "instance0" / "data");
-  input.load_frame = [&](std::size_t i) {
-    CameraFrame frame;
-    frame.t_ns = drive.frames[i].t_ns;
-    frame.image = sim::ReadFrameImage(drive, i);
-    Image8 gt = sim::ReadFrameLabels(drive, i);
-    if (noise) {
-      const Image16 instances = have_instances ? sim::ReadFrameInstances(drive, i) : Image16();
-      frame.labels = noise->Apply(gt, instances, static_cast<std::int64_t>(i));
-    } else {
-      frame.labels = std::move(gt);
-    }
-    return frame;
-  };
+  input.load_frame = [&](std::size_t i) { return ReadNavFrame(drive, i, noise); };
   Progress progress("frames", static_cast<std::int64_t>(drive.frames.size()), context.global.quiet);
   input.progress = [&](std::size_t done, std::size_t) { progress.Update(static_cast<std::int64_t>(done)); };
   input.source_drive = drive_root.string();

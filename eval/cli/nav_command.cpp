@@ -75,17 +75,21 @@ nlohmann::json StatsJson(const std::vector<double>& values) {
   return {{"count", s.count}, {"median", s.median}, {"p90", s.p90}, {"mean", s.mean}, {"max", s.max}};
 }
 
-// The drive's scene geo-reference (manifest.json scene.geo_reference {lat_deg, lon_deg, h_m}).
-std::optional<GeoOrigin> SceneGeoReference(const sim::Drive& drive) {
-  const nlohmann::json& m = drive.manifest;
-  if (!m.is_object() || !m.contains("scene") || !m["scene"].is_object()) return std::nullopt;
-  const nlohmann::json& scene = m["scene"];
-  if (!scene.contains("geo_reference") || !scene["geo_reference"].is_object()) return std::nullopt;
-  const nlohmann::json& g = scene["geo_reference"];
-  for (const char* key : {"lat_deg", "lon_deg", "h_m"}) {
-    if (!g.contains(key) || !g[key].is_number()) return std::nullopt;
-  }
-  return GeoOrigin{g["lat_deg"].get<double>(), g["lon_deg"].get<double>(), g["h_m"].get<double>()};
+// The first keys of summary.json: what ran on which drive, with which gate and labels.
+nlohmann::json SummaryHeader(const NavArgs& args, const std::filesystem::path& drive_root,
+                             const char* perspective, const OdometryResult& result,
+                             GatePolicy policy, const std::string& noise_name) {
+  nlohmann::json summary;
+  summary["drive"] = drive_root.string();
+  summary["perspective"] = perspective;
+  summary["status"] = std::string(Name(result.status));
+  summary["message"] = result.message;
+  summary["gate_policy"] = std::string(EnumNames(GatePolicy{})[static_cast<int>(policy)].name);
+  summary["noise"] = args.noise.empty() ? nlohmann::json(nullptr)
+                                        : nlohmann::json(std::filesystem::absolute(args.noise).lexically_normal().string());
+  summary["noise_name"] = noise_name;
+  summary["seed"] = args.seed;
+  return summary;
 }
 
 nlohmann::json CountsJson(const OdometryCounters& c) {
@@ -129,13 +133,9 @@ void RunNavMap(const NavArgs& args, const Context& context) {
                                            : ConfigDocument::FromFile(args.config);
   doc.ApplyOverrides(context.Overrides());
   LocalizationOptions options = ReadLocalizationOptions(doc);
-  if (!args.gate.empty()) {
-    for (const auto& entry : EnumNames(GatePolicy{})) {
-      if (entry.name == args.gate) {
-        options.gate.policy = entry.value;
-        options.odometry.gate.policy = entry.value;
-      }
-    }
+  if (const auto policy = GateFlag(args.gate)) {
+    options.gate.policy = *policy;
+    options.odometry.gate.policy = *policy;
   }
   options.Validate();
   // The map first: a bad map file is reported before the (slow) drive is read.
@@ -216,16 +216,8 @@ void RunNavMap(const NavArgs& args, const Context& context) {
   double longest_reported = 0.0;
   for (const NoMatchStretch& s : result.no_match_stretches) longest_reported = std::max(longest_reported, s.duration_s);
 
-  nlohmann::json summary;
-  summary["drive"] = drive_root.string();
-  summary["perspective"] = "navigation";
-  summary["status"] = std::string(Name(odometry.status));
-  summary["message"] = odometry.message;
-  summary["gate_policy"] = std::string(EnumNames(GatePolicy{})[static_cast<int>(options.gate.policy)].name);
-  summary["noise"] = args.noise.empty() ? nlohmann::json(nullptr)
-                                        : nlohmann::json(std::filesystem::absolute(args.noise).lexically_normal().string());
-  summary["noise_name"] = noise_name;
-  summary["seed"] = args.seed;
+  nlohmann::json summary = SummaryHeader(args, drive_root, "navigation", odometry, options.gate.policy,
+                                         noise_name);
   summary["map"] = {{"path", map_path.string()},
                     {"landmarks", map_landmarks},
                     {"gate_policy", map_gate},
@@ -268,11 +260,7 @@ void RunNav(const NavArgs& args, const Context& context) {
                                            : ConfigDocument::FromFile(args.config);
   doc.ApplyOverrides(context.Overrides());
   OdometryOptions options = ReadOdometryOptions(doc);
-  if (!args.gate.empty()) {
-    for (const auto& entry : EnumNames(GatePolicy{})) {
-      if (entry.name == args.gate) options.gate.policy = entry.value;
-    }
-  }
+  if (const auto policy = GateFlag(args.gate)) options.gate.policy = *policy;
   options.Validate();
 
   const LabelNoise label_noise = LoadLabelNoise(args.noise, args.seed);
@@ -320,16 +308,8 @@ void RunNav(const NavArgs& args, const Context& context) {
     if (f.is_keyframe) keyframe_estimator.push_back(f.estimator_ms);
   }
   const OdometryCounters& c = result.counters;
-  nlohmann::json summary;
-  summary["drive"] = drive_root.string();
-  summary["perspective"] = "tracking";
-  summary["status"] = std::string(Name(result.status));
-  summary["message"] = result.message;
-  summary["gate_policy"] = std::string(EnumNames(GatePolicy{})[static_cast<int>(options.gate.policy)].name);
-  summary["noise"] = args.noise.empty() ? nlohmann::json(nullptr)
-                                        : nlohmann::json(std::filesystem::absolute(args.noise).lexically_normal().string());
-  summary["noise_name"] = noise_name;
-  summary["seed"] = args.seed;
+  nlohmann::json summary = SummaryHeader(args, drive_root, "tracking", result, options.gate.policy,
+                                         noise_name);
   summary["counts"] = CountsJson(c);
   // Wall-clock figures: the only part of the outputs that differs between identical runs.
   summary["timings"] = {{"frontend_ms", StatsJson(frontend)},
