@@ -16,6 +16,9 @@ odometry:                    # configs/odometry/default.yaml
       cell_size_px: 30
       edge_threshold_px: 19
       pattern_seed: 2011
+    detection:                 # when new tracks are sought (tracker_options.h DetectionOptions)
+      min_live_fraction: 0.5    # detect when fewer than this fraction of max_tracks continue
+      at_keyframes: true        # and at every keyframe (1.0 / false: every frame below max_tracks)
     max_tracks: 1000
     min_distance_px: 6
     border_px: 8
@@ -23,9 +26,9 @@ odometry:                    # configs/odometry/default.yaml
     min_features: 50
     min_tracked_features: 20
     klt:
-      window_px: 21
+      window_px: 15
       pyramid_levels: 3
-      max_iterations: 30
+      max_iterations: 10
       epsilon_px: 0.01
       max_forward_backward_px: 0.5
     rejection:

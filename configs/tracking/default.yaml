@@ -11,6 +11,9 @@ orb:
   cell_size_px: 30
   edge_threshold_px: 19
   pattern_seed: 2011
+detection:                 # when new tracks are sought (tracker_options.h DetectionOptions)
+  min_live_fraction: 0.5    # detect when fewer than this fraction of max_tracks continue
+  at_keyframes: true        # and at every keyframe (1.0 / false: every frame below max_tracks)
 max_tracks: 1000
 min_distance_px: 6
 border_px: 8
@@ -18,9 +21,9 @@ max_track_length: 200
 min_features: 50
 min_tracked_features: 20
 klt:
-  window_px: 21
+  window_px: 15
   pyramid_levels: 3
-  max_iterations: 30
+  max_iterations: 10
   epsilon_px: 0.01
   max_forward_backward_px: 0.5
 rejection:

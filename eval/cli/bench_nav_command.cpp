@@ -6,8 +6,10 @@
 // tracks; `tracking` reports the frontend's stages, `estimator` the smoother's. Figures are
 // medians and 90th percentiles over frames of wall time, and of process CPU time (all
 // threads), compared with the latency limit of issue 6: frontend + estimator <= 25 ms per
-// 640x480 frame, i.e. 2x real time at 20 Hz on 2 cores. Frame reading and label noise are
-// outside the timed step.
+// 640x480 frame, i.e. 2x real time at 20 Hz on 2 cores. Per-stage figures are given in both
+// (`cpu` holds the process CPU ones, which load from other processes hardly changes), with
+// the number of frames that ran ORB detection. Frame reading and label noise are outside the
+// timed step.
 
 #include <chrono>
 #include <iomanip>
@@ -46,11 +48,7 @@ void BenchNav(const BenchNavArgs& a, const Context& context) {
   ConfigDocument doc = a.config.empty() ? ConfigDocument::Empty() : ConfigDocument::FromFile(a.config);
   doc.ApplyOverrides(context.Overrides());
   OdometryOptions options = ReadOdometryOptions(doc);
-  if (!a.gate.empty()) {
-    for (const auto& entry : EnumNames(GatePolicy{})) {
-      if (entry.name == a.gate) options.gate.policy = entry.value;
-    }
-  }
+  if (const auto policy = GateFlag(a.gate)) options.gate.policy = *policy;
   options.Validate();
   const LabelNoise label_noise = LoadLabelNoise(a.noise, a.seed);
   const std::optional<sim::SegmentationNoise>& noise = label_noise.model;
@@ -61,6 +59,9 @@ void BenchNav(const BenchNavArgs& a, const Context& context) {
 
   std::vector<double> step_ms, step_cpu_ms, frontend_ms, estimator_ms, keyframe_ms, detect_ms,
       track_ms, reject_ms, gate_ms;
+  std::vector<double> frontend_cpu, estimator_cpu, keyframe_cpu, detect_cpu, track_cpu, reject_cpu,
+      gate_cpu;
+  std::int64_t detection_frames = 0;
   const auto start = std::chrono::steady_clock::now();
   StreamDrive(input.drive, noise, context.global.quiet, a.frames > 0 ? a.frames : -1,
               [&](SensorEvent event) {
@@ -78,6 +79,15 @@ void BenchNav(const BenchNavArgs& a, const Context& context) {
                 track_ms.push_back(f->tracking_timings.track_ms);
                 reject_ms.push_back(f->tracking_timings.reject_ms);
                 gate_ms.push_back(f->frontend_ms - f->tracking_timings.total_ms);
+                const TrackingTimings& t = f->tracking_timings;
+                frontend_cpu.push_back(f->frontend_cpu_ms);
+                estimator_cpu.push_back(f->estimator_cpu_ms);
+                if (f->is_keyframe) keyframe_cpu.push_back(f->estimator_cpu_ms);
+                detect_cpu.push_back(t.detect_cpu_ms);
+                track_cpu.push_back(t.track_cpu_ms);
+                reject_cpu.push_back(t.reject_cpu_ms);
+                gate_cpu.push_back(f->frontend_cpu_ms - t.total_cpu_ms);
+                detection_frames += f->detection_ran ? 1 : 0;
               });
   const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   if (step_ms.empty()) throw InputError(a.drive + ": no camera frame was processed");
@@ -103,32 +113,41 @@ void BenchNav(const BenchNavArgs& a, const Context& context) {
   out["estimator_keyframes"] = Stats(keyframe_ms);
   out["tracking_stages"] = {{"detect", Stats(detect_ms)}, {"track", Stats(track_ms)},
                             {"reject", Stats(reject_ms)}, {"gate", Stats(gate_ms)}};
+  out["detection_frames"] = detection_frames;
+  out["cpu"] = {{"frontend", Stats(frontend_cpu)},
+                {"estimator", Stats(estimator_cpu)},
+                {"estimator_keyframes", Stats(keyframe_cpu)},
+                {"tracking_stages",
+                 {{"detect", Stats(detect_cpu)}, {"track", Stats(track_cpu)},
+                  {"reject", Stats(reject_cpu)}, {"gate", Stats(gate_cpu)}}}};
   out["wall_s_including_io"] = wall_s;
   if (a.json) {
     std::cout << out.dump(2) << "\n";
     return;
   }
-  const auto line = [](const char* name, const std::vector<double>& v) {
-    std::cout << "  " << std::left << std::setw(22) << name << std::right << std::setw(8)
-              << eval::Percentile(v, 50) << std::setw(9) << eval::Percentile(v, 90) << "\n";
+  const auto line = [](const char* name, const std::vector<double>& v, const std::vector<double>& cpu) {
+    const auto at = [](const std::vector<double>& x, double p) { return x.empty() ? 0.0 : eval::Percentile(x, p); };
+    std::cout << "  " << std::left << std::setw(22) << name << std::right << std::setw(8) << at(v, 50)
+              << std::setw(9) << at(v, 90) << std::setw(11) << at(cpu, 50) << std::setw(9) << at(cpu, 90)
+              << "\n";
   };
   std::cout << std::fixed << std::setprecision(2) << "bench " << a.target << ": " << out["drive"].get<std::string>()
             << ", " << rig.camera.width << "x" << rig.camera.height << ", " << step_ms.size() << " frames, "
-            << keyframe_ms.size() << " keyframes\n"
+            << keyframe_ms.size() << " keyframes, " << detection_frames << " with ORB detection\n"
             << "  per-frame step: median " << median << " ms, p90 " << p90 << " ms (ratio to the "
             << kLatencyLimitMs << " ms limit " << median / kLatencyLimitMs << "); CPU median "
             << cpu_median << " ms (ratio " << cpu_median / kLatencyLimitMs << ")\n"
-            << "  stage [ms]             median      p90\n";
+            << "  stage [ms]             median      p90  CPU median  CPU p90\n";
   if (a.target == "tracking") {
-    line("frontend", frontend_ms);
-    line("  detect", detect_ms);
-    line("  track", track_ms);
-    line("  reject", reject_ms);
-    line("  gate", gate_ms);
+    line("frontend", frontend_ms, frontend_cpu);
+    line("  detect", detect_ms, detect_cpu);
+    line("  track", track_ms, track_cpu);
+    line("  reject", reject_ms, reject_cpu);
+    line("  gate", gate_ms, gate_cpu);
   } else {
-    line("estimator", estimator_ms);
-    line("  keyframes", keyframe_ms);
-    line("frontend", frontend_ms);
+    line("estimator", estimator_ms, estimator_cpu);
+    line("  keyframes", keyframe_ms, keyframe_cpu);
+    line("frontend", frontend_ms, frontend_cpu);
   }
 }
 

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <ctime>
 #include <map>
 #include <utility>
 
@@ -20,6 +21,9 @@ double MsSince(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
       .count();
 }
+
+// Process CPU time (all threads) [ms].
+double CpuMs() { return 1e3 * static_cast<double>(std::clock()) / CLOCKS_PER_SEC; }
 
 // Preintegrates `samples` (increasing stamps) over [t0, t1] with the zero-order hold the
 // smoother uses (SlidingWindowSmoother::TakeSegments): sample k holds from its stamp to the
@@ -191,6 +195,7 @@ std::optional<OdometryFrame> VisualInertialOdometry::Impl::OnFrame(const CameraF
 
   // Frontend: tracker with the gyro rotation prior, then the gate.
   const auto frontend_start = std::chrono::steady_clock::now();
+  const double frontend_cpu_start = CpuMs();
   std::optional<Eigen::Quaterniond> cur_cam_from_prev_cam;
   if (last_frame_t_ns && !history.empty()) {
     const PreintegratedImu rotation =
@@ -207,6 +212,7 @@ std::optional<OdometryFrame> VisualInertialOdometry::Impl::OnFrame(const CameraF
   out.is_keyframe = tracking.is_keyframe || !started;
   out.tracking_status = tracking.status;
   out.tracking_timings = tracking.timings;
+  out.detection_ran = tracking.detection_ran;
   out.num_observations = static_cast<int>(tracking.observations.size());
   for (const FeatureObservation& o : tracking.observations) {
     if (ledger.Update(o.track_id, o.label_counts).Usable()) ++out.num_usable;
@@ -217,9 +223,11 @@ std::optional<OdometryFrame> VisualInertialOdometry::Impl::OnFrame(const CameraF
   counters.observations += out.num_observations;
   counters.usable_observations += out.num_usable;
   out.frontend_ms = MsSince(frontend_start);
+  out.frontend_cpu_ms = CpuMs() - frontend_cpu_start;
 
   // Estimator.
   const auto estimator_start = std::chrono::steady_clock::now();
+  const double estimator_cpu_start = CpuMs();
   const auto observations = [&] {
     std::vector<LandmarkObservation> list;
     list.reserve(tracking.observations.size());
@@ -305,6 +313,7 @@ std::optional<OdometryFrame> VisualInertialOdometry::Impl::OnFrame(const CameraF
   state.t_ns = frame.t_ns;
   out.state = ToStamped(state);
   out.estimator_ms = MsSince(estimator_start);
+  out.estimator_cpu_ms = CpuMs() - estimator_cpu_start;
   frames.push_back(out);
   return out;
 }

@@ -53,9 +53,13 @@ struct OdometryFrame {
   int num_observations = 0;       // tracked features in this frame [-]
   int num_usable = 0;             // of them, with c = true [-]
   int num_landmarks_used = 0;     // landmarks in the smoother's solve (keyframes) [-]
+  bool detection_ran = false;     // the tracker sought new tracks (TrackingResult::detection_ran)
   double frontend_ms = 0.0;       // tracker + gate, wall clock [ms]
-  TrackingTimings tracking_timings;  // the tracker's stages, wall clock [ms]
+  TrackingTimings tracking_timings;  // the tracker's stages, wall clock and CPU [ms]
   double estimator_ms = 0.0;      // smoother step or IMU propagation, wall clock [ms]
+  // As frontend_ms and estimator_ms, in process CPU time (std::clock, all threads) [ms].
+  double frontend_cpu_ms = 0.0;
+  double estimator_cpu_ms = 0.0;
 };
 
 /// One recorded observation of a track (for the evaluator: the true class of a track is the

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <ctime>
 #include <numeric>
 #include <sstream>
 
@@ -42,6 +43,9 @@ using Clock = std::chrono::steady_clock;
 double MsSince(Clock::time_point start) {
   return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
 }
+
+// Process CPU time (all threads: OpenCV's flow runs in parallel) [ms].
+double CpuMs() { return 1e3 * static_cast<double>(std::clock()) / CLOCKS_PER_SEC; }
 
 struct Track {
   TrackId id;
@@ -165,6 +169,7 @@ TrackingResult FeatureTracker::Process(const CameraFrame& frame,
   }
 
   const Clock::time_point start = Clock::now();
+  const double cpu_start = CpuMs();
   TrackingResult result;
   result.t_ns = frame.t_ns;
   result.frame_index = m.frame_index;
@@ -184,6 +189,7 @@ TrackingResult FeatureTracker::Process(const CameraFrame& frame,
 
   // ---- 2. optical flow ----------------------------------------------------------------
   Clock::time_point stage = Clock::now();
+  double cpu_stage = CpuMs();
   cv::Mat image = tracking_internal::CvView(frame.image).clone();
   std::vector<cv::Mat> pyramid;
   const cv::Size window(o.klt.window_px, o.klt.window_px);
@@ -238,9 +244,11 @@ TrackingResult FeatureTracker::Process(const CameraFrame& frame,
     }
   }
   result.timings.track_ms = MsSince(stage);
+  result.timings.track_cpu_ms = CpuMs() - cpu_stage;
 
   // ---- 3. undistortion and epipolar rejection ----------------------------------------
   stage = Clock::now();
+  cpu_stage = CpuMs();
   {
     std::vector<Track> undistorted;
     std::vector<Eigen::Vector2d> prev_kept;
@@ -291,42 +299,81 @@ TrackingResult FeatureTracker::Process(const CameraFrame& frame,
     continued = std::move(kept);
   }
   result.timings.reject_ms = MsSince(stage);
+  result.timings.reject_cpu_ms = CpuMs() - cpu_stage;
   result.num_tracked = static_cast<int>(continued.size());
 
-  // ---- 4. new tracks ------------------------------------------------------------------
+  // ---- 4. keyframe (before detection: born tracks never count) ------------------------
+  const bool track_lost =
+      !first_frame && num_previous > 0 && result.num_tracked < o.min_tracked_features;
+  std::vector<double> parallax;
+  for (const Track& t : continued) {
+    if (t.in_keyframe) parallax.push_back((t.pixel - t.keyframe_pixel).norm());
+  }
+  if (!parallax.empty()) {
+    const auto mid = parallax.begin() + parallax.size() / 2;
+    std::nth_element(parallax.begin(), mid, parallax.end());
+    result.median_parallax_px = *mid;
+  }
+  result.tracked_fraction =
+      m.keyframe_num_tracks > 0 ? static_cast<double>(parallax.size()) / m.keyframe_num_tracks : 1.0;
+  const double since_keyframe_s = (frame.t_ns - m.last_keyframe_t_ns) * 1e-9;
+  result.is_keyframe = first_frame || track_lost ||
+                       result.median_parallax_px >= o.keyframe.min_parallax_px ||
+                       result.tracked_fraction < o.keyframe.min_tracked_fraction ||
+                       since_keyframe_s >= o.keyframe.max_interval_s;
+
+  // ---- 5. new tracks ------------------------------------------------------------------
   stage = Clock::now();
+  cpu_stage = CpuMs();
   std::vector<Track> born;
-  if (static_cast<int>(continued.size()) < o.max_tracks) {
-    OrbExtraction extraction = m.extractor.Extract(frame.image);
-    result.num_detected = static_cast<int>(extraction.features.size());
-    std::vector<int> order(extraction.features.size());
-    std::iota(order.begin(), order.end(), 0);
-    std::stable_sort(order.begin(), order.end(), [&](int a, int b) {
-      return extraction.features[a].response > extraction.features[b].response;
-    });
-    OccupancyGrid grid(m.camera.width, m.camera.height, o.min_distance_px);
-    for (const Track& t : continued) grid.Add(t.pixel);
-    int count = static_cast<int>(continued.size());
-    for (int idx : order) {
-      if (count >= o.max_tracks) break;
-      const OrbFeature& f = extraction.features[idx];
-      if (!m.InBorder(f.pixel) || !grid.Free(f.pixel)) continue;
-      const std::optional<Eigen::Vector3d> ray = m.camera.Unproject(f.pixel);
-      if (!ray) continue;
+  const int num_continued = static_cast<int>(continued.size());
+  result.detection_ran =
+      num_continued < o.max_tracks &&
+      (first_frame || (o.detection.at_keyframes && result.is_keyframe) ||
+       num_continued < o.detection.min_live_fraction * o.max_tracks);
+  if (result.detection_ran) {
+    // Candidates strongest FAST response first; only the chosen ones are described.
+    std::vector<Eigen::Vector2d> chosen_normalized;
+    const OrbExtraction extraction =
+        m.extractor.Extract(frame.image, [&](const std::vector<OrbFeature>& detected) {
+          result.num_detected = static_cast<int>(detected.size());
+          std::vector<int> order(detected.size());
+          std::iota(order.begin(), order.end(), 0);
+          std::stable_sort(order.begin(), order.end(), [&](int a, int b) {
+            return detected[a].response > detected[b].response;
+          });
+          OccupancyGrid grid(m.camera.width, m.camera.height, o.min_distance_px);
+          for (const Track& t : continued) grid.Add(t.pixel);
+          std::vector<int> chosen;
+          int count = num_continued;
+          for (int idx : order) {
+            if (count >= o.max_tracks) break;
+            const Eigen::Vector2d& pixel = detected[idx].pixel;
+            if (!m.InBorder(pixel) || !grid.Free(pixel)) continue;
+            const std::optional<Eigen::Vector3d> ray = m.camera.Unproject(pixel);
+            if (!ray) continue;
+            grid.Add(pixel);
+            chosen.push_back(idx);
+            chosen_normalized.emplace_back(ray->x() / ray->z(), ray->y() / ray->z());
+            ++count;
+          }
+          return chosen;
+        });
+    for (std::size_t i = 0; i < extraction.features.size(); ++i) {
+      const OrbFeature& f = extraction.features[i];
       Track t;
       t.id = TrackId{m.next_id++};
       t.pixel = f.pixel;
-      t.normalized = Eigen::Vector2d(ray->x() / ray->z(), ray->y() / ray->z());
+      t.normalized = chosen_normalized[i];
       t.descriptor = f.descriptor;
-      grid.Add(t.pixel);
       born.push_back(std::move(t));
-      ++count;
     }
   }
   result.num_new = static_cast<int>(born.size());
   result.timings.detect_ms = MsSince(stage);
+  result.timings.detect_cpu_ms = CpuMs() - cpu_stage;
 
-  // ---- 5. labels and observations -----------------------------------------------------
+  // ---- 6. labels and observations -----------------------------------------------------
   m.tracks.clear();
   m.tracks.reserve(continued.size() + born.size());
   for (Track& t : continued) m.tracks.push_back(std::move(t));
@@ -349,29 +396,13 @@ TrackingResult FeatureTracker::Process(const CameraFrame& frame,
   }
   result.num_lost = static_cast<int>(result.ended.size());
 
-  // ---- 6. status and keyframe ---------------------------------------------------------
+  // ---- status and keyframe bookkeeping ------------------------------------------------
   const int num_observed = static_cast<int>(result.observations.size());
-  if (!first_frame && num_previous > 0 && result.num_tracked < o.min_tracked_features) {
+  if (track_lost) {
     result.status = TrackingStatus::kTrackLost;
   } else if (num_observed < o.min_features) {
     result.status = TrackingStatus::kTooFewFeatures;
   }
-  std::vector<double> parallax;
-  for (const Track& t : m.tracks) {
-    if (t.in_keyframe) parallax.push_back((t.pixel - t.keyframe_pixel).norm());
-  }
-  if (!parallax.empty()) {
-    const auto mid = parallax.begin() + parallax.size() / 2;
-    std::nth_element(parallax.begin(), mid, parallax.end());
-    result.median_parallax_px = *mid;
-  }
-  result.tracked_fraction =
-      m.keyframe_num_tracks > 0 ? static_cast<double>(parallax.size()) / m.keyframe_num_tracks : 1.0;
-  const double since_keyframe_s = (frame.t_ns - m.last_keyframe_t_ns) * 1e-9;
-  result.is_keyframe = first_frame || result.status == TrackingStatus::kTrackLost ||
-                       result.median_parallax_px >= o.keyframe.min_parallax_px ||
-                       result.tracked_fraction < o.keyframe.min_tracked_fraction ||
-                       since_keyframe_s >= o.keyframe.max_interval_s;
   if (result.is_keyframe) {
     for (Track& t : m.tracks) {
       t.in_keyframe = true;
@@ -393,6 +424,7 @@ TrackingResult FeatureTracker::Process(const CameraFrame& frame,
       << (result.is_keyframe ? ", keyframe" : "") << rejection_note;
   result.message = msg.str();
   result.timings.total_ms = MsSince(start);
+  result.timings.total_cpu_ms = CpuMs() - cpu_start;
   return result;
 }
 

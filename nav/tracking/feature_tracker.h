@@ -13,13 +13,15 @@
 //  3. surviving pixels are undistorted (PinholeRadtan::Unproject) and checked for epipolar
 //     consistency with the previous frame (rotation-prior two-point RANSAC when the IMU
 //     rotation is given, else essential-matrix RANSAC); outliers end (kRejected);
-//  4. when fewer than max_tracks remain, ORB features at least min_distance_px from every
-//     live track start new tracks, strongest FAST response first;
-//  5. every observation takes the label at its rounded pixel from CameraFrame::labels into
-//     the track's histogram;
-//  6. keyframe: first frame, tracking lost, median parallax since the last keyframe >=
+//  4. keyframe: first frame, tracking lost, median parallax since the last keyframe >=
 //     min_parallax_px, fraction of its tracks alive < min_tracked_fraction, or
-//     max_interval_s elapsed.
+//     max_interval_s elapsed (decided from the continued tracks, before detection);
+//  5. when fewer than max_tracks remain and a detection rule fires (first frame, a keyframe,
+//     fewer than detection.min_live_fraction * max_tracks continued; DetectionOptions), ORB
+//     features at least min_distance_px from every live track start new tracks, strongest
+//     FAST response first (only those are oriented and described);
+//  6. every observation takes the label at its rounded pixel from CameraFrame::labels into
+//     the track's histogram.
 // Deterministic: same frames and options give identical results (timings aside): OpenCV's
 // RANSAC has a fixed internal seed, the rotation-prior RANSAC draws from a keyed stream
 // (seed, frame index), KLT is per point.

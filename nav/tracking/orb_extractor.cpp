@@ -223,6 +223,14 @@ OrbExtractor& OrbExtractor::operator=(OrbExtractor&&) noexcept = default;
 const OrbExtractorOptions& OrbExtractor::options() const { return impl_->options; }
 
 OrbExtraction OrbExtractor::Extract(const Image8& image) const {
+  return Extract(image, [](const std::vector<OrbFeature>& detected) {
+    std::vector<int> all(detected.size());
+    std::iota(all.begin(), all.end(), 0);
+    return all;
+  });
+}
+
+OrbExtraction OrbExtractor::Extract(const Image8& image, const FeatureSelector& select) const {
   const Impl& m = *impl_;
   const OrbExtractorOptions& o = m.options;
   OrbExtraction out;
@@ -239,6 +247,9 @@ OrbExtraction OrbExtractor::Extract(const Image8& image) const {
     cv::resize(pyramid[i - 1], pyramid[i], size, 0, 0, cv::INTER_LINEAR);
   }
 
+  // Steps 1-4: corners kept by the quadtree, level by level.
+  std::vector<OrbFeature> detected;
+  std::vector<Corner> detected_corners;  // level coordinates of each detected feature
   const int edge = o.edge_threshold_px;
   const int cell = o.cell_size_px;
   for (int level = 0; level < o.num_levels; ++level) {
@@ -279,10 +290,6 @@ OrbExtraction OrbExtractor::Extract(const Image8& image) const {
     out.num_corners += static_cast<int>(corners.size());
     const std::vector<int> kept = DistributeQuadtree(
         corners, min_border_x, max_border_x, min_border_y, max_border_y, m.budget[level]);
-    if (kept.empty()) continue;
-
-    cv::Mat blurred;
-    cv::GaussianBlur(img, blurred, cv::Size(7, 7), 2.0, 2.0, cv::BORDER_REFLECT_101);
     const double sx = static_cast<double>(image.width) / img.cols;
     const double sy = static_cast<double>(image.height) / img.rows;
     for (int idx : kept) {
@@ -292,23 +299,45 @@ OrbExtraction OrbExtractor::Extract(const Image8& image) const {
       f.pixel = Eigen::Vector2d((c.x + 0.5) * sx - 0.5, (c.y + 0.5) * sy - 0.5);
       f.size_px = 31.0 * m.scale[level];
       f.response = c.response;
-      f.angle_deg = IntensityCentroidAngleDeg(img, c.x, c.y, m.umax);
-      const double a = f.angle_deg * M_PI / 180.0;
-      const double ca = std::cos(a), sa = std::sin(a);
-      const auto sample = [&](double px, double py) {
-        const int u = c.x + static_cast<int>(std::lround(ca * px - sa * py));
-        const int v = c.y + static_cast<int>(std::lround(sa * px + ca * py));
-        return blurred.at<std::uint8_t>(v, u);
-      };
-      for (int k = 0; k < kNumPairs; ++k) {
-        const std::array<double, 4>& p = m.pattern[k];
-        if (sample(p[0], p[1]) < sample(p[2], p[3])) {
-          f.descriptor[k / 8] |= static_cast<std::uint8_t>(1u << (k % 8));
-        }
-      }
-      out.features.push_back(f);
-      ++out.features_per_level[level];
+      detected.push_back(f);
+      detected_corners.push_back(c);
     }
+  }
+
+  // Step 5 for the selected features only; each level is smoothed the first time one of its
+  // features is described.
+  const std::vector<int> selected = select(detected);
+  std::vector<bool> taken(detected.size(), false);
+  std::vector<cv::Mat> blurred(pyramid.size());
+  out.features.reserve(selected.size());
+  for (int idx : selected) {
+    SEMNAV_CHECK_GE(idx, 0);
+    SEMNAV_CHECK_LT(static_cast<std::size_t>(idx), detected.size());
+    SEMNAV_CHECK(!taken[static_cast<std::size_t>(idx)]);
+    taken[static_cast<std::size_t>(idx)] = true;
+    OrbFeature f = detected[static_cast<std::size_t>(idx)];
+    const Corner& c = detected_corners[static_cast<std::size_t>(idx)];
+    const cv::Mat& img = pyramid[static_cast<std::size_t>(f.level)];
+    cv::Mat& smooth = blurred[static_cast<std::size_t>(f.level)];
+    if (smooth.empty()) {
+      cv::GaussianBlur(img, smooth, cv::Size(7, 7), 2.0, 2.0, cv::BORDER_REFLECT_101);
+    }
+    f.angle_deg = IntensityCentroidAngleDeg(img, c.x, c.y, m.umax);
+    const double a = f.angle_deg * M_PI / 180.0;
+    const double ca = std::cos(a), sa = std::sin(a);
+    const auto sample = [&](double px, double py) {
+      const int u = c.x + static_cast<int>(std::lround(ca * px - sa * py));
+      const int v = c.y + static_cast<int>(std::lround(sa * px + ca * py));
+      return smooth.at<std::uint8_t>(v, u);
+    };
+    for (int k = 0; k < kNumPairs; ++k) {
+      const std::array<double, 4>& p = m.pattern[k];
+      if (sample(p[0], p[1]) < sample(p[2], p[3])) {
+        f.descriptor[k / 8] |= static_cast<std::uint8_t>(1u << (k % 8));
+      }
+    }
+    ++out.features_per_level[static_cast<std::size_t>(f.level)];
+    out.features.push_back(f);
   }
   return out;
 }

@@ -20,6 +20,7 @@
 
 #include <array>
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <vector>
 
@@ -95,6 +96,19 @@ class OrbExtractor {
   /// Features of one 8-bit grayscale image. Images smaller than twice the edge threshold
   /// give no features (not an error).
   OrbExtraction Extract(const Image8& image) const;
+
+  /// Chooses, from the features detected by steps 1-4 (Extract's order; angle_deg and
+  /// descriptor not yet computed: 0), the indices of those to describe, each at most once.
+  using FeatureSelector = std::function<std::vector<int>(const std::vector<OrbFeature>& detected)>;
+
+  /// Extract with a selection between detection (steps 1-4, unchanged) and description
+  /// (step 5): only the features `select` returns are oriented and described, and
+  /// OrbExtraction::features holds them in the order returned (features_per_level counts
+  /// them; num_corners and num_fallback_cells are the detection's). Selecting every index in
+  /// order gives exactly Extract(image). For callers that keep a few of the features (the
+  /// tracker starts tracks only in free image regions). An index out of range or repeated is
+  /// a programmer error (InternalError).
+  OrbExtraction Extract(const Image8& image, const FeatureSelector& select) const;
 
   const OrbExtractorOptions& options() const;
 

@@ -10,11 +10,13 @@
 namespace semnav {
 
 /// Pyramidal Lucas-Kanade (Bouguet 2000, cv::calcOpticalFlowPyrLK) with a forward-backward
-/// consistency check (Kalal et al., ICPR 2010).
+/// consistency check (Kalal et al., ICPR 2010). The 15 px window is OpenVINS's; with 10
+/// iterations instead of OpenCV's 21 px / 30 the flow costs a third less CPU time per frame
+/// on the ci drive, with ATE and drift no worse (`semnav bench`, `semnav eval`, issue 6).
 struct KltOptions {
-  int window_px = 21;                     // square search window side [px]
+  int window_px = 15;                     // square search window side [px]
   int pyramid_levels = 3;                 // levels above the base image [-]
-  int max_iterations = 30;                // per level [-]
+  int max_iterations = 10;                // per level [-]
   double epsilon_px = 0.01;               // stop when the update is below this [px]
   double max_forward_backward_px = 0.5;   // |backward(forward(p)) - p| above this: lost [px]
 
@@ -66,9 +68,31 @@ struct KeyframeOptions {
   }
 };
 
+/// When new tracks are sought (step 5 of FeatureTracker::Process); what is detected is the
+/// orb node's (the paper's ORB-SLAM2 configuration). Detection runs on the first frame after
+/// a start or reset, on keyframes when at_keyframes, and whenever fewer than
+/// min_live_fraction * max_tracks tracks continue from the previous frame; other frames only
+/// track. As in VINS-Mono and OpenVINS, which detect only to refill a depleted track set, and
+/// ORB-SLAM2, which creates map points at keyframes: the smoother sees tracks only at
+/// keyframes, so a track born there is observed at once. The keyframe rule
+/// keyframe.min_tracked_fraction bounds the loss between keyframes, so with the defaults the
+/// live-fraction rule acts only where the keyframe itself had few tracks (poor texture).
+/// min_live_fraction = 1 detects on every frame with fewer than max_tracks tracks.
+struct DetectionOptions {
+  double min_live_fraction = 0.5;  // of max_tracks continued: fewer, detect this frame [-]
+  bool at_keyframes = true;        // detect at every keyframe
+
+  template <typename Io>
+  void Map(Io& io) {
+    io("min_live_fraction", min_live_fraction, Bounds::Unit());
+    io("at_keyframes", at_keyframes);
+  }
+};
+
 /// Everything the tracker is configured by.
 struct TrackerOptions {
   OrbExtractorOptions orb;         // detection of new tracks (paper defaults)
+  DetectionOptions detection;      // when new tracks are sought
   int max_tracks = 1000;           // active tracks kept; new ones fill up to this [-]
   double min_distance_px = 6.0;    // new tracks keep this far from existing ones [px]
   int border_px = 8;               // tracks closer to the image edge are out of view [px]
@@ -82,6 +106,7 @@ struct TrackerOptions {
   template <typename Io>
   void Map(Io& io) {
     io("orb", orb);
+    io("detection", detection);
     io("max_tracks", max_tracks, Bounds::Closed(1, 100000));
     io("min_distance_px", min_distance_px, Bounds::Closed(0.0, 1000.0));
     io("border_px", border_px, Bounds::Closed(0, 1000));

@@ -67,12 +67,18 @@ enum class TrackingStatus : std::uint8_t {
 /// "ok", "too_few_features", "track_lost".
 std::string_view Name(TrackingStatus s);
 
-/// Wall-clock time per stage [ms]; measured, not deterministic (excluded from comparisons).
+/// Time per stage [ms]: wall clock, and process CPU time (std::clock: all threads of the
+/// process, so parallel OpenCV work counts in full and other processes' load does not);
+/// measured, not deterministic (excluded from comparisons).
 struct TrackingTimings {
-  double detect_ms = 0.0;  // ORB extraction and new-track selection
+  double detect_ms = 0.0;  // ORB extraction and new-track selection (0-ish when skipped)
   double track_ms = 0.0;   // optical-flow pyramid, forward and backward flow
   double reject_ms = 0.0;  // undistortion and epipolar outlier rejection
   double total_ms = 0.0;
+  double detect_cpu_ms = 0.0;
+  double track_cpu_ms = 0.0;
+  double reject_cpu_ms = 0.0;
+  double total_cpu_ms = 0.0;
 };
 
 /// The tracker's output for one frame.
@@ -89,6 +95,7 @@ struct TrackingResult {
   int num_flow_failed = 0;     // ended by optical flow / forward-backward check [-]
   int num_rejected = 0;        // ended by the epipolar check [-]
   int num_detected = 0;        // ORB features extracted (0 when detection was skipped) [-]
+  bool detection_ran = false;  // new tracks were sought (TrackerOptions::detection rules)
   bool is_keyframe = false;
   double median_parallax_px = 0.0;  // median displacement since the last keyframe [px]
   double tracked_fraction = 1.0;    // of the last keyframe's tracks still alive [-]

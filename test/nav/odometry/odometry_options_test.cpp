@@ -4,6 +4,7 @@
 #include "nav/odometry/odometry_options.h"
 
 #include <catch2/catch.hpp>
+#include <yaml-cpp/yaml.h>
 
 #include "test/support/process.h"
 
@@ -21,6 +22,35 @@ TEST_CASE("OdometryOptions: the shipped preset reads and equals the defaults' st
   // The bayes confusion matrix is given (a Vehicle row with weight on Vehicle).
   CHECK(o.gate.bayes.confusion.row[LabelIndex(SemanticClass::kVehicle)]
             .weight[LabelIndex(SemanticClass::kVehicle)] > 0.8);
+}
+
+TEST_CASE("OdometryOptions: the presets' tracking and estimation sections are the defaults",
+          "[odometry][options]") {
+  // configs/odometry/default.yaml and the odometry nodes of the localization and mapping
+  // presets copy configs/tracking (the compiled defaults) and configs/estimation (the
+  // defaults with the 3DM-GX4 IMU noise): a changed default must change them.
+  const std::string tracking_defaults = EffectiveConfigYaml(TrackerOptions{});
+  const std::string estimation_defaults = EffectiveConfigYaml(
+      LoadOptions<SmootherOptions>(test::SourceDir() / "configs/estimation/default.yaml"));
+  const OdometryOptions o =
+      LoadOdometryOptions(test::SourceDir() / "configs/odometry/default.yaml");
+  CHECK(EffectiveConfigYaml(o.tracking) == tracking_defaults);
+  CHECK(EffectiveConfigYaml(o.estimation) == estimation_defaults);
+  for (const char* preset : {"configs/localization/default.yaml", "configs/mapping/default.yaml"}) {
+    INFO(preset);
+    const ConfigDocument doc = ConfigDocument::FromFile(test::SourceDir() / preset);
+    const YAML::Node node = doc.root()["odometry"];
+    REQUIRE(node.IsMap());
+    OdometryOptions p =
+        ReadOdometryOptions(ConfigDocument::FromString(YAML::Dump(node), std::string(preset) + ": odometry"));
+    if (std::string(preset) == "configs/localization/default.yaml") {
+      // Its one documented difference: a rough initial fix, the map decides.
+      CHECK(p.estimation.initial_prior.position_sigma_m == 0.5);
+      p.estimation.initial_prior.position_sigma_m = InitialPriorOptions{}.position_sigma_m;
+    }
+    CHECK(EffectiveConfigYaml(p.tracking) == tracking_defaults);
+    CHECK(EffectiveConfigYaml(p.estimation) == estimation_defaults);
+  }
 }
 
 TEST_CASE("OdometryOptions: the effective config reloads to the same text", "[odometry][options]") {

@@ -82,7 +82,9 @@ TEST_CASE("FeatureTracker: KLT tracks follow the true warp of a textured plane t
   const std::vector<Rigid3d> poses =
       Poses(kFrames, Eigen::Vector3d(0.0, 0.003, 0.002), Eigen::Vector3d(0.04, 0.01, 0.1));
   std::map<std::int64_t, Birth> births;
-  const std::vector<TrackingResult> results = RunPlane(scene, kFrames, poses, TrackerOptions{}, &births);
+  TrackerOptions options;
+  options.detection.min_live_fraction = 1.0;  // refill every frame: many tracks of every age
+  const std::vector<TrackingResult> results = RunPlane(scene, kFrames, poses, options, &births);
   std::vector<double> errors;
   for (int k = 1; k < kFrames; ++k) {
     const Eigen::Matrix3d image_from_canvas = scene.ImageFromCanvas(poses[k]);
@@ -366,6 +368,64 @@ TEST_CASE("FeatureTracker: keyframes by parallax, by time; tracks end at max len
         CHECK(r.num_new > 500);
       }
     }
+  }
+}
+
+TEST_CASE("FeatureTracker: detection on demand skips frames with enough live tracks",
+          "[tracking][detection]") {
+  test::PlaneSequence scene = test::MakePlaneSequence(24);
+  const Image8 image = scene.Render(0, Rigid3d());
+  // The right two thirds of the view turn blank: the tracks there are lost.
+  Image8 blanked = image;
+  for (int y = 0; y < blanked.height; ++y) {
+    for (int x = 213; x < blanked.width; ++x) blanked(x, y) = 128;
+  }
+  TrackerOptions options;
+  options.max_tracks = 2000;  // more than the image gives: every frame could refill
+  options.detection.min_live_fraction = 0.25;  // detect below 500 live tracks
+  SECTION("the live-fraction rule") {
+    options.detection.at_keyframes = false;
+    FeatureTracker tracker(scene.camera, options);
+    const TrackingResult first = tracker.Process(Frame(0, image));
+    CHECK(first.detection_ran);
+    REQUIRE(first.num_new >= 600);
+    REQUIRE(first.num_new < 2000);
+    // Static camera, same image: the tracks continue (above 500), nothing is detected.
+    const TrackingResult still = tracker.Process(Frame(1, image));
+    REQUIRE(still.num_tracked >= 500);
+    CHECK_FALSE(still.detection_ran);
+    CHECK(still.num_detected == 0);
+    CHECK(still.num_new == 0);
+    // Two thirds of the tracks lost: fewer than 500 continue, so new tracks are sought.
+    const TrackingResult depleted = tracker.Process(Frame(2, blanked));
+    INFO("tracked " << depleted.num_tracked << " of " << first.num_new);
+    REQUIRE(depleted.num_tracked < 500);
+    CHECK(depleted.detection_ran);
+    CHECK(depleted.num_detected > 0);
+    CHECK(depleted.num_new > 0);
+    for (const FeatureObservation& o : depleted.observations) {
+      if (o.is_new) CHECK(o.pixel.x() < 213 + 3);  // only where there is texture
+    }
+    // Detecting on every frame below max_tracks (the refill-always behaviour).
+    TrackerOptions always = options;
+    always.detection.min_live_fraction = 1.0;
+    FeatureTracker refill(scene.camera, always);
+    refill.Process(Frame(0, image));
+    CHECK(refill.Process(Frame(1, image)).detection_ran);
+  }
+  SECTION("the keyframe rule") {
+    options.detection.min_live_fraction = 0.0;
+    options.detection.at_keyframes = true;
+    options.keyframe.max_interval_s = 0.24;  // a keyframe every 5 frames of a static camera
+    FeatureTracker tracker(scene.camera, options);
+    std::vector<int> keyframes, detections;
+    for (int k = 0; k < 11; ++k) {
+      const TrackingResult r = tracker.Process(Frame(k, image));
+      if (r.is_keyframe) keyframes.push_back(k);
+      if (r.detection_ran) detections.push_back(k);
+    }
+    CHECK(keyframes == std::vector<int>{0, 5, 10});
+    CHECK(detections == keyframes);
   }
 }
 

@@ -2,6 +2,7 @@
 
 #include <catch2/catch.hpp>
 
+#include "nav/core/errors.h"
 #include "test/nav/tracking/synthetic_sequence.h"
 
 namespace semnav {
@@ -126,6 +127,48 @@ TEST_CASE("OrbExtractor: the same image twice gives identical features", "[track
     CHECK(a.features[i].descriptor == b.features[i].descriptor);
     CHECK(a.features[i].angle_deg == b.features[i].angle_deg);
   }
+}
+
+TEST_CASE("OrbExtractor: a selection describes only the chosen features, as Extract does",
+          "[tracking][orb]") {
+  const OrbExtractor extractor{OrbExtractorOptions{}};
+  const Image8 image = TexturedImage(8);
+  const OrbExtraction full = extractor.Extract(image);
+  REQUIRE(full.features.size() > 100);
+  // Every third feature, in reverse order.
+  std::size_t seen = 0;
+  const OrbExtraction some = extractor.Extract(image, [&](const std::vector<OrbFeature>& detected) {
+    seen = detected.size();
+    std::vector<int> chosen;
+    for (int i = static_cast<int>(detected.size()) - 1; i >= 0; i -= 3) {
+      CHECK(detected[static_cast<std::size_t>(i)].descriptor == OrbDescriptor{});  // not yet described
+      chosen.push_back(i);
+    }
+    return chosen;
+  });
+  CHECK(seen == full.features.size());
+  CHECK(some.num_corners == full.num_corners);
+  CHECK(some.num_fallback_cells == full.num_fallback_cells);
+  REQUIRE(some.features.size() == (full.features.size() + 2) / 3);
+  std::vector<int> per_level(full.features_per_level.size(), 0);
+  for (std::size_t k = 0; k < some.features.size(); ++k) {
+    const OrbFeature& a = some.features[k];
+    const OrbFeature& b = full.features[full.features.size() - 1 - 3 * k];
+    CHECK(a.pixel == b.pixel);
+    CHECK(a.level == b.level);
+    CHECK(a.response == b.response);
+    CHECK(a.angle_deg == b.angle_deg);
+    CHECK(a.descriptor == b.descriptor);
+    ++per_level[static_cast<std::size_t>(a.level)];
+  }
+  CHECK(some.features_per_level == per_level);
+  // Selecting nothing describes nothing; a repeated index is a programmer error.
+  CHECK(extractor.Extract(image, [](const std::vector<OrbFeature>&) { return std::vector<int>{}; })
+            .features.empty());
+  CHECK_THROWS_AS(extractor.Extract(image, [](const std::vector<OrbFeature>&) {
+                    return std::vector<int>{0, 0};
+                  }),
+                  InternalError);
 }
 
 TEST_CASE("OrbExtractorOptions: YAML mapping and validation", "[tracking][orb][config]") {
