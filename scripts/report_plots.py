@@ -14,7 +14,8 @@ Plots: top-down trajectories (truth from the drive's mav0/state_groundtruth_esti
 trajectory.csv without and with the gate), position error over distance travelled, error CDFs,
 the gate's decisions per true class (eval.json gate.by_true_class), a sample frame beside its
 ground-truth and noisy label masks (CamVid palette), and the sweep curves (error and gate
-precision/recall against the label-error rate, per policy, min-max band over seeds).
+precision/recall against the label-error rate, per policy: mean ± std over seeds and drives,
+the min-max band, and each run as a dot).
 """
 
 import json
@@ -185,29 +186,66 @@ def plot_sample_frame(metrics, out):
     plt.close(fig)
 
 
+# Fixed order and colours of the gate policies in the sweep plots (then any other policy).
+POLICY_STYLE = {"off": ("tab:red", "off (no gate)"), "mode": ("tab:blue", "mode"),
+                "bayes": ("tab:green", "bayes")}
+
+
 def plot_sweep(metrics, out):
-    curves = metrics.get("sweep", {}).get("curves", {})
+    sweep = metrics.get("sweep", {})
+    curves = sweep.get("curves", {})
     if not curves:
         raise RuntimeError("no sweep curves")
-    panels = [("ate_rmse_m", "ATE RMS [m]"), ("drift_pct", "drift [%]"),
-              ("gate_precision", "gate precision"), ("gate_recall", "gate recall")]
-    fig, axes = plt.subplots(2, 2, figsize=(10, 7))
+    points = [p for p in sweep.get("points", []) if "error" not in p]
+    panels = [("ate_rmse_m", "ATE RMS [m] (lower is better)"), ("drift_pct", "drift [%] (lower is better)"),
+              ("gate_precision", "gate precision (higher is better)"),
+              ("gate_recall", "gate recall (higher is better)")]
+    policies = [p for p in POLICY_STYLE if p in curves] + sorted(p for p in curves if p not in POLICY_STYLE)
+    rates = sorted({c["label_error_rate"] for pts in curves.values() for c in pts})
+    seeds = sorted({p["seed"] for p in points})
+    drives = sorted({p["drive"] for p in points})
+    # Policies side by side at each rate, so their bands and seeds do not hide each other.
+    step = min(np.diff(rates)) if len(rates) > 1 else 0.1
+    offset = {pol: (i - (len(policies) - 1) / 2) * 0.06 * step for i, pol in enumerate(policies)}
+    fig, axes = plt.subplots(2, 2, figsize=(11, 7.5))
+    handles = {}
     for ax, (key, label) in zip(axes.flat, panels):
-        for policy, points in sorted(curves.items()):
-            pts = [p for p in points if isinstance(p.get(key), dict)]
+        drawn = False
+        for policy in policies:
+            color, name = POLICY_STYLE.get(policy, ("tab:purple", policy))
+            pts = [c for c in curves[policy] if isinstance(c.get(key), dict)]
             if not pts:
                 continue
-            x = np.array([p["label_error_rate"] for p in pts])
-            mean = np.array([p[key]["mean"] for p in pts])
-            lo = np.array([p[key]["min"] for p in pts])
-            hi = np.array([p[key]["max"] for p in pts])
-            line = ax.plot(x, mean, "o-", label=policy)[0]
-            ax.fill_between(x, lo, hi, color=line.get_color(), alpha=0.2)
-        ax.set_xlabel("label-error rate")
+            drawn = True
+            x = np.array([c["label_error_rate"] for c in pts]) + offset[policy]
+            mean = np.array([c[key]["mean"] for c in pts])
+            std = np.array([c[key]["std"] if c[key].get("std") is not None else 0.0 for c in pts])
+            lo = np.array([c[key]["min"] for c in pts])
+            hi = np.array([c[key]["max"] for c in pts])
+            ax.fill_between(x, lo, hi, color=color, alpha=0.12, lw=0)
+            line = ax.errorbar(x, mean, yerr=std, fmt="o-", color=color, lw=1.5, ms=4, capsize=3)
+            handles[policy] = (line, name)
+            # Every seed's run as a small dot.
+            for p in points:
+                if p.get("policy") == policy and isinstance(p.get(key), (int, float)):
+                    ax.plot(p["label_error_rate"] + offset[policy], p[key], "o", color=color, ms=3.5, mfc="white",
+                            mew=0.8, alpha=0.9, zorder=3)
+        if not drawn:
+            ax.text(0.5, 0.5, "no values\n(e.g. drift needs >= 100 m of drive)", ha="center", va="center",
+                    transform=ax.transAxes, color="gray")
+        ax.set_xlim(rates[0] - 0.4 * step, rates[-1] + 0.4 * step)
+        ax.set_xticks(rates)
+        ax.set_xticklabels([f"{r:g}" for r in rates])
+        ax.set_xlabel("label-error rate of the segmentation")
         ax.set_ylabel(label)
         ax.grid(alpha=0.3)
-        ax.legend(fontsize=8)
-    fig.tight_layout()
+    if handles:
+        fig.legend([h for h, _ in handles.values()], [n for _, n in handles.values()], title="gate policy",
+                   loc="upper center", ncol=len(handles), fontsize=9, title_fontsize=9,
+                   bbox_to_anchor=(0.5, 0.965))
+    fig.suptitle(f"Sweep over {len(drives)} drive(s) x {len(seeds)} seed(s): mean ± std (bars), "
+                 f"min-max (band), each run (dots)", fontsize=10)
+    fig.tight_layout(rect=(0, 0, 1, 0.91))
     fig.savefig(out, dpi=90)
     plt.close(fig)
 
@@ -241,7 +279,8 @@ def main(argv):
              ("gate_confusion.png", "Gate decisions per true class (runs with selection)"))
     if metrics.get("sweep"):
         make("sweep", "Sweep curves", plot_sweep,
-             ("sweep_curves.png", "Error and gate precision/recall vs label-error rate (band: min-max over seeds)"))
+             ("sweep_curves.png", "Error and gate precision/recall vs label-error rate per gate policy "
+                                  "(mean ± std over seeds, band min-max, dots single runs)"))
     make("sample_frame", "Sample frame", plot_sample_frame,
          ("sample_frame.png", "Sample frame, ground-truth and noisy labels (CamVid palette)"))
     with open(os.path.join(out_dir, "plots.json"), "w") as f:

@@ -9,8 +9,10 @@ drives:
   ci_spring_morning: {config: ../drives/ci_spring_morning.yaml, set: [duration_s=20, output.export_labels=true]}
 noise:
   segnet: {file: ../noise/segnet.yaml}
-# odometry_config is passed to every nav step, also `nav --map`, whose config has another
-# layout (configs/localization/default.yaml): left out, so each step uses its own defaults.
+# The map and GPS-denied steps keep Road as a valid class (configs/mapping/keep_road.yaml
+# says why: road texture is static in our scenes); paper.yaml uses the paper's class sets.
+mapping_config: ../mapping/keep_road.yaml
+localization_config: ../localization/keep_road.yaml
 seeds: [1]
 selection: {without: off, with: mode}
 tables: [segmentation, resection, gps_denied, odometry]
@@ -20,11 +22,13 @@ navigation_noise: segnet
 segmentation: {drives: [ci_spring_morning], noise: [segnet], stride: 10}
 # Accuracy gates on metrics.json "metrics" (a missing metric fails its gate).
 gates:
-  # GPS-denied navigation against the map (Table II), with the gate, and its ratio to without.
-  gated_rms_m: {max: 5.0}
-  gated_over_ungated_rms: {max: 1.05}
-  # Odometry (Table III): drift with the gate, and the gate must not make it worse.
+  # GPS-denied navigation against the map (Table II): below 1 m with the gate (issue #7), and
+  # the gate must not make it worse.
+  gated_rms_m: {max: 1.0}
+  gated_over_ungated_rms: {max: 1.0}
+  # Odometry (Table III): drift with the gate, and the gate lowers ATE and drift (issue #6).
   odometry_gated_drift_pct: {max: 5.0}
-  odometry_gated_over_ungated_ate: {max: 1.10}
+  odometry_gated_over_ungated_ate: {max: 1.0}
+  odometry_gated_over_ungated_drift: {max: 1.0}
   # The noise model stays near the paper's SegNet global accuracy (90.02 %).
   seg_segnet_global_accuracy_pct: {min: 85.0, max: 95.0}

@@ -3,6 +3,9 @@
 # is the shared (cached) ci drive + one odometry run whose noise config is segnet.yaml with
 # label_error_rate set to the point's rate (written to OUT/inputs/).
 #   semnav sweep configs/experiments/label_noise.yaml -o out/label_noise [--jobs 2 | --slurm]
+# 30 points (31 steps, ~1350-1500 CPU-s of steps). Measured 2026-12-13 on the shared 2-core
+# machine under others' builds, nice 19: --slurm on scripts/slurm/local-cluster 29.5 min wall,
+# local --jobs 2 41 min wall (12 min of it overlapping the Slurm run); identical metrics.
 name: label_noise
 drives:
   ci_spring_morning: {config: ../drives/ci_spring_morning.yaml, set: [duration_s=20]}

@@ -12,8 +12,8 @@ drives:
 noise:
   segnet: {file: ../noise/segnet.yaml}
   segnet_lowrank: {file: ../noise/segnet_lowrank.yaml}
-# odometry_config is passed to every nav step, also `nav --map`, whose config has another
-# layout (configs/localization/default.yaml): left out, so each step uses its own defaults.
+# No odometry_config / mapping_config / localization_config: every step uses its command's
+# defaults, the paper's class sets (configs/experiments/ci.yaml keeps Road valid instead).
 seeds: [1]
 selection: {without: off, with: mode}
 tables: [segmentation, resection, gps_denied, odometry]

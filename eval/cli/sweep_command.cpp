@@ -43,6 +43,7 @@ void RegisterSweepCommand(CLI::App& app, Context& context) {
     r.out_dir = a.output;
     r.slurm = a.slurm;
     r.set_args = context.global.set;
+    r.threads = context.global.threads;
     r.steps.jobs = a.jobs;
     r.steps.common_args = eval::ChildArgs(context.global.threads, a.jobs);
     r.steps.verbose = !context.global.quiet;

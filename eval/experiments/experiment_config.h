@@ -152,7 +152,9 @@ struct ExperimentOptions {
   std::map<std::string, ExperimentDrive> drives;
   std::map<std::string, ExperimentNoise> noise;
   std::map<std::string, GateThreshold> gates;
-  std::string odometry_config;        // `nav --config`; "" = nav's defaults
+  std::string odometry_config;        // `nav --config` of odometry steps; "" = nav's defaults
+  std::string mapping_config;         // `map --config`; "" = map's defaults
+  std::string localization_config;    // `nav --map --config`; "" = its defaults
   std::vector<std::uint64_t> seeds = {1};
   SelectionOptions selection;
   std::vector<std::string> tables;    // segmentation | resection | gps_denied | odometry
@@ -171,6 +173,8 @@ struct ExperimentOptions {
   void Map(Io& io) {
     io("name", name);
     io("odometry_config", odometry_config);
+    io("mapping_config", mapping_config);
+    io("localization_config", localization_config);
     io("seeds", seeds);
     io("selection", selection);
     io("tables", tables);

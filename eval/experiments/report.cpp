@@ -1,5 +1,6 @@
 #include "eval/experiments/report.h"
 
+#include <algorithm>
 #include <cstdio>
 #include <iostream>
 #include <sstream>
@@ -20,7 +21,8 @@ constexpr std::size_t kMaxPlotBytes = std::size_t{64} << 20;
 // A table as text cells, rendered to Markdown or HTML.
 struct TextTable {
   std::string title;
-  std::string note;  // shown above the table (e.g. "not available (...)")
+  std::string note;     // shown above the table in bold (e.g. "not available (...)")
+  std::string caption;  // shown above the table in plain text (how to read it)
   std::vector<std::string> header;
   std::vector<std::vector<std::string>> rows;
 };
@@ -58,6 +60,15 @@ TextTable CompareTable(const json& t) {
   if (At(t, "available") != json(true)) out.note = "not available (" + Str(At(t, "message")) + ")";
   out.header = {"row", "metric", "ours without", "ours with", "ours improvement", "paper without",
                 "paper with", "paper improvement"};
+  out.caption =
+      "Improvement: relative change from without to with selection, positive when with selection is "
+      "better: 100 (without - with) / without for errors and drift (lower is better, marked ↓), "
+      "100 (with - without) / without for gate precision and recall (higher is better, marked ↑).";
+  const auto metric_label = [&t](const std::string& metric) {
+    const json& better = At(At(t, "better"), metric);
+    if (!better.is_string()) return metric;
+    return metric + (better.get<std::string>() == "higher" ? " ↑" : " ↓");
+  };
   for (const json& row : At(t, "rows")) {
     const std::string name = Str(At(row, "row"));
     if (row.contains("error")) {
@@ -72,14 +83,14 @@ TextTable CompareTable(const json& t) {
       if (!row.contains("error") && At(ours, "without").is_null() && At(ours, "with").is_null() && paper.is_null()) {
         continue;
       }
-      out.rows.push_back({name, metric, row.contains("error") ? "—" : WithStd(ours, "without"),
+      out.rows.push_back({name, metric_label(metric), row.contains("error") ? "—" : WithStd(ours, "without"),
                           row.contains("error") ? "—" : WithStd(ours, "with"), Pct(At(ours, "improvement_pct")),
                           Num(At(paper, "without")), Num(At(paper, "with")), Pct(At(paper, "improvement_pct"))});
     }
   }
   for (const json& row : At(t, "paper_rows")) {
     for (const auto& [metric, paper] : At(row, "paper").items()) {
-      out.rows.push_back({Str(At(row, "row")) + " (paper only)", metric, "—", "—", "—", Num(At(paper, "without")),
+      out.rows.push_back({Str(At(row, "row")) + " (paper only)", metric_label(metric), "—", "—", "—", Num(At(paper, "without")),
                           Num(At(paper, "with")), Pct(At(paper, "improvement_pct"))});
     }
   }
@@ -115,16 +126,27 @@ TextTable SegmentationTable(const json& t) {
 
 std::vector<TextTable> SweepTables(const json& sweep) {
   std::vector<TextTable> out;
+  // The policies in the order of the gate's strength (then any other), not alphabetically.
+  std::vector<std::string> policies;
+  for (const char* p : {"off", "mode", "bayes"}) {
+    if (At(sweep, "curves").contains(p)) policies.push_back(p);
+  }
   for (const auto& [policy, curve] : At(sweep, "curves").items()) {
+    if (std::find(policies.begin(), policies.end(), policy) == policies.end()) policies.push_back(policy);
+  }
+  for (const std::string& policy : policies) {
+    const json& curve = sweep["curves"][policy];
     TextTable t;
-    t.title = "Sweep: gate policy " + policy + " (mean [min, max] over seeds and drives)";
+    t.title = "Sweep: gate policy " + policy + " (mean ± std [min, max] over seeds and drives)";
     t.header = {"label-error rate", "ATE RMS [m]", "drift [%]", "final error [m]", "gate precision",
                 "gate recall", "runs"};
     for (const json& c : curve) {
       const auto cell = [&](const std::string& m) {
         const json& s = At(c, m);
         if (!s.is_object()) return std::string("—");
-        return Num(s["mean"]) + " [" + Num(s["min"]) + ", " + Num(s["max"]) + "]";
+        std::string text = Num(s["mean"]);
+        if (At(s, "std").is_number()) text += " ± " + Num(s["std"]);
+        return text + " [" + Num(s["min"]) + ", " + Num(s["max"]) + "]";
       };
       t.rows.push_back({Num(At(c, "label_error_rate"), "%.2f"), cell("ate_rmse_m"), cell("drift_pct"),
                         cell("final_error_m"), cell("gate_precision"), cell("gate_recall"),
@@ -169,9 +191,9 @@ std::vector<TextTable> AllTables(const json& metrics) {
   out.push_back(gates);
   TextTable steps;
   steps.title = "Steps";
-  steps.header = {"step", "status", "wall [s]", "folder", "message"};
+  steps.header = {"step", "status", "wall [s]", "CPU [s]", "folder", "message"};
   for (const json& s : At(metrics, "steps")) {
-    steps.rows.push_back({Str(s["label"]), Str(s["status"]), Num(s["wall_s"], "%.1f"),
+    steps.rows.push_back({Str(s["label"]), Str(s["status"]), Num(s["wall_s"], "%.1f"), Num(At(s, "cpu_s"), "%.1f"),
                           fs::path(Str(s["dir"])).filename().string(), Str(At(s, "message"))});
   }
   out.push_back(steps);
@@ -276,6 +298,7 @@ std::string ReportMarkdown(const json& metrics) {
   for (const TextTable& t : AllTables(metrics)) {
     md << "## " << t.title << "\n\n";
     if (!t.note.empty()) md << "**" << t.note << "**\n\n";
+    if (!t.caption.empty()) md << t.caption << "\n\n";
     if (t.rows.empty()) continue;
     md << "|";
     for (const auto& h : t.header) md << " " << MdCell(h) << " |";
@@ -315,6 +338,7 @@ std::string ReportHtml(const json& metrics, const fs::path& out_dir) {
   for (const TextTable& t : AllTables(metrics)) {
     h << "<h2>" << HtmlEscape(t.title) << "</h2>\n";
     if (!t.note.empty()) h << "<p class=\"note\">" << HtmlEscape(t.note) << "</p>\n";
+    if (!t.caption.empty()) h << "<p>" << HtmlEscape(t.caption) << "</p>\n";
     if (t.rows.empty()) continue;
     h << "<table><tr>";
     for (const auto& c : t.header) h << "<th>" << HtmlEscape(c) << "</th>";

@@ -3,8 +3,10 @@
 // OUT/report.html (plots embedded as base64 PNG) rendered from the metrics.json object, and
 // the plots made by scripts/report_plots.py (docs/experiments.md "Report").
 //
-// Tables show ours beside the paper's numbers and the relative improvement
-// 100 (without - with) / without [%]; a table (or row) whose step failed says
+// Tables show ours beside the paper's numbers and the relative improvement of "with" over
+// "without" selection [%], positive when "with" is better whatever the metric's direction
+// (RelativeImprovementPct in runner.h: errors and drift lower-is-better, gate precision and
+// recall higher-is-better); a table (or row) whose step failed says
 // "not available (step failed: <message>)". A failing plot never loses the tables: the
 // report names the plot and the error.
 

@@ -70,18 +70,19 @@ std::string FormatRate(double r) {
   return buffer;
 }
 
-// Appends "--noise FILE --seed S" (or nothing for perfect labels) and "--config C".
+// Appends "--noise FILE --seed S" (or nothing for perfect labels) and "--config C" (or
+// nothing for "": the command's defaults).
 void AddNavInputs(std::vector<StepArg>& args, const std::optional<fs::path>& noise, std::uint64_t seed,
-                  const ExperimentOptions& options) {
+                  const ExperimentOptions& options, const std::string& config) {
   if (noise) {
     args.push_back(Lit("--noise"));
     args.push_back(FileArg(*noise));
     args.push_back(Lit("--seed"));
     args.push_back(Lit(SeedText(seed)));
   }
-  if (!options.odometry_config.empty()) {
+  if (!config.empty()) {
     args.push_back(Lit("--config"));
-    args.push_back(FileArg(options.Resolve(options.odometry_config)));
+    args.push_back(FileArg(options.Resolve(config)));
   }
 }
 
@@ -165,7 +166,6 @@ Values Gather(const std::vector<std::size_t>& steps, const ExperimentPlan& plan,
   return out;
 }
 
-double Improvement(double without, double with) { return 100.0 * (without - with) / without; }
 
 // A paper number (segmentation `value`, else without/with) for table/row/metric.
 const PaperValue* FindPaper(const ExperimentOptions& options, const std::string& table,
@@ -180,8 +180,8 @@ json PaperPair(const PaperValue* p) {
   if (p == nullptr) return nullptr;
   json j = {{"without", std::isnan(p->without) ? json(nullptr) : json(p->without)},
             {"with", std::isnan(p->with) ? json(nullptr) : json(p->with)}};
-  if (!std::isnan(p->without) && !std::isnan(p->with) && p->without != 0.0) {
-    j["improvement_pct"] = Improvement(p->without, p->with);
+  if (!std::isnan(p->without) && !std::isnan(p->with)) {
+    if (const auto pct = RelativeImprovementPct(p->metric, p->without, p->with)) j["improvement_pct"] = *pct;
   }
   return j;
 }
@@ -215,6 +215,7 @@ json CompareTable(const ExperimentOptions& options, const ExperimentPlan& plan,
                   const RunStepsSummary& summary, const std::string& table, const std::string& title,
                   const std::vector<std::string>& metrics, json& flat) {
   json t = {{"title", title}, {"compare", true}, {"metrics", metrics}, {"rows", json::array()}};
+  for (const std::string& m : metrics) t["better"][m] = HigherIsBetter(m) ? "higher" : "lower";
   std::map<std::string, std::map<std::string, std::vector<double>>> side_means;  // side -> metric
   std::string first_error;
   for (const std::string& drive : options.test_drives) {
@@ -255,7 +256,9 @@ json CompareTable(const ExperimentOptions& options, const ExperimentPlan& plan,
         }
         ++k;
       }
-      if (values[0] && values[1] && *values[0] != 0.0) cell["improvement_pct"] = Improvement(*values[0], *values[1]);
+      if (values[0] && values[1]) {
+        if (const auto pct = RelativeImprovementPct(m, *values[0], *values[1])) cell["improvement_pct"] = *pct;
+      }
       row["ours"][m] = cell;
       if (const PaperValue* p = FindPaper(options, table, drive, m)) row["paper"][m] = PaperPair(p);
     }
@@ -411,8 +414,24 @@ json SweepJson(const ExperimentOptions& options, const ExperimentPlan& plan, con
 
 }  // namespace
 
-ExperimentPlan BuildExperimentPlan(const ExperimentOptions& options, const fs::path& out_dir, PlanMode mode) {
-  ExperimentPlan plan;
+bool HigherIsBetter(const std::string& metric) {
+  static const std::vector<std::string> kHigher = {"gate_precision", "gate_recall"};
+  static const std::vector<std::string> kLower = {"rms_m",     "median_m",   "p90_m",         "mean_m",
+                                                  "std_m",     "ate_rmse_m", "drift_pct",     "final_error_m"};
+  if (std::find(kHigher.begin(), kHigher.end(), metric) != kHigher.end()) return true;
+  if (std::find(kLower.begin(), kLower.end(), metric) != kLower.end()) return false;
+  throw InternalError("HigherIsBetter: no direction known for table metric '" + metric + "'");
+}
+
+std::optional<double> RelativeImprovementPct(const std::string& metric, double without, double with) {
+  const bool higher = HigherIsBetter(metric);
+  if (without == 0.0) return std::nullopt;
+  return 100.0 * (higher ? with - without : without - with) / without;
+}
+
+ExperimentPlan BuildExperimentPlan(const ExperimentOptions& options, const fs::path& out_dir, PlanMode mode,
+                                   const std::string& executable_key) {
+  ExperimentPlan plan(executable_key);
   const auto drive_step = [&](const std::string& name) {
     if (const auto it = plan.drive.find(name); it != plan.drive.end()) return it->second;
     const ExperimentDrive& d = options.drives.at(name);
@@ -456,7 +475,8 @@ ExperimentPlan BuildExperimentPlan(const ExperimentOptions& options, const fs::p
       nav.args.push_back(InputDir(*map, "/map.sqlite"));
     }
     nav.args.insert(nav.args.end(), {Lit("-o"), OwnDir("/run"), Lit("--gate"), Lit(gate)});
-    AddNavInputs(nav.args, noise, seed, options);
+    AddNavInputs(nav.args, noise, seed, options,
+                 map ? options.localization_config : options.odometry_config);
     nav.stdout_file = "nav.log";
     StepCommand ev;
     ev.args = {Lit("eval"), OwnDir("/run"), Lit("--json")};
@@ -533,10 +553,7 @@ ExperimentPlan BuildExperimentPlan(const ExperimentOptions& options, const fs::p
       StepCommand c;
       c.args = {Lit("map"), InputDir(d, "/drive"), Lit("-o"), OwnDir("/map.sqlite"), Lit("--gate"),
                 Lit(gate_of(side))};
-      if (nav_noise) {
-        c.args.insert(c.args.end(), {Lit("--noise"), FileArg(*nav_noise), Lit("--seed"),
-                                     Lit(SeedText(options.seeds.front()))});
-      }
+      AddNavInputs(c.args, nav_noise, options.seeds.front(), options, options.mapping_config);
       c.stdout_file = "map.log";
       step.commands.push_back(std::move(c));
       plan.map[side] = plan.steps.Add(std::move(step));
@@ -582,7 +599,8 @@ json CollectMetrics(const ExperimentOptions& options, const ExperimentPlan& plan
   for (std::size_t i = 0; i < all.size(); ++i) {
     const StepOutcome& o = summary.outcomes.at(i);
     json s = {{"label", all[i].label}, {"kind", all[i].kind}, {"hash", all[i].hash},
-              {"dir", o.dir.string()}, {"status", StatusName(o.status)}, {"wall_s", o.wall_s}};
+              {"dir", o.dir.string()}, {"status", StatusName(o.status)}, {"wall_s", o.wall_s},
+              {"cpu_s", o.cpu_s}};
     if (o.status == StepStatus::kSkipped) {
       s["message"] = "needs '" + o.blocked_by + "', which failed: " + o.message;
     } else if (!o.message.empty()) {
@@ -687,10 +705,13 @@ ExperimentSummary RunExperiment(const ExperimentOptions& options, const RunExper
   fs::create_directories(out, ec);
   if (ec) throw InputError(out.string() + ": cannot create the output folder: " + ec.message());
   WriteFileAtomic(out / "experiment.yaml", ExperimentYaml(options));
-  const ExperimentPlan plan = BuildExperimentPlan(options, out, run.mode);
+  const fs::path exe = StepExecutable(run.steps.executable);
+  const std::string executable_key = ExecutableKey(exe);
+  const ExperimentPlan plan = BuildExperimentPlan(options, out, run.mode, executable_key);
   ExperimentSummary summary;
   summary.steps = RunSteps(plan.steps, out, run.steps);
   summary.metrics = CollectMetrics(options, plan, summary.steps, run.mode);
+  summary.metrics["executable"] = {{"key", executable_key}};
   summary.metrics["config"] = fs::absolute(run.config_path).lexically_normal().string();
   summary.gates = EvaluateGates(options, summary.metrics);
   summary.metrics["gates"] = GatesJson(summary.gates);

@@ -24,6 +24,7 @@
 #include <optional>
 #include <string>
 #include <tuple>
+#include <utility>
 #include <vector>
 
 #include <nlohmann/json.hpp>
@@ -47,6 +48,7 @@ struct SweepPoint {
 
 /// The step plan of an experiment and where each table finds its numbers.
 struct ExperimentPlan {
+  explicit ExperimentPlan(std::string executable_key) : steps(std::move(executable_key)) {}
   StepPlan steps;
   std::map<std::string, std::size_t> drive;                        // drive name -> step
   std::map<std::pair<std::string, std::string>, std::size_t> seg;  // (drive, noise) -> step
@@ -60,10 +62,22 @@ struct ExperimentPlan {
 /// What to plan: the tables of `run`, or the grid of `sweep`.
 enum class PlanMode { kTables, kSweep };
 
-/// Builds the plan. Writes the effective noise configs into out_dir/inputs (the steps read
-/// them). InputError for unreadable drive/noise/odometry configs (with file and key).
+/// Builds the plan, its steps hashed for the executable with `executable_key` (ExecutableKey
+/// of the semnav that will run them). Writes the effective noise configs into out_dir/inputs
+/// (the steps read them). InputError for unreadable drive/noise/odometry configs (with file
+/// and key).
 ExperimentPlan BuildExperimentPlan(const ExperimentOptions& options, const std::filesystem::path& out_dir,
-                                   PlanMode mode);
+                                   PlanMode mode, const std::string& executable_key);
+
+/// Whether a larger value of a table metric is better (gate_precision, gate_recall) or a
+/// smaller one (errors, drift: rms_m, median_m, p90_m, mean_m, std_m, ate_rmse_m, drift_pct,
+/// final_error_m). InternalError for a metric that is not in a table.
+bool HigherIsBetter(const std::string& metric);
+
+/// The relative improvement of `with` over `without` [%], positive when `with` is better:
+/// 100 (without - with) / without for lower-is-better metrics, 100 (with - without) / without
+/// for higher-is-better ones (HigherIsBetter). Empty when `without` is 0.
+std::optional<double> RelativeImprovementPct(const std::string& metric, double without, double with);
 
 /// The result of one gate.
 struct GateResult {

@@ -331,11 +331,15 @@ std::vector<SlurmTaskState> JobStates(SlurmJobId id, const SlurmEnv& env) {
 }
 
 SlurmWaitSummary WaitForJobs(const std::vector<SlurmJobId>& ids, std::chrono::milliseconds timeout,
-                             const SlurmEnv& env, std::chrono::milliseconds poll) {
+                             const SlurmEnv& env, std::chrono::milliseconds poll,
+                             std::chrono::milliseconds max_poll) {
   using Clock = std::chrono::steady_clock;
   const auto start = Clock::now();
   const auto deadline = start + timeout;
+  max_poll = std::max(max_poll, poll);
+  std::chrono::milliseconds interval = poll;
   SlurmWaitSummary summary;
+  std::vector<std::string> last_states;
   while (true) {
     summary.tasks.clear();
     bool all_terminal = true;
@@ -359,13 +363,19 @@ SlurmWaitSummary WaitForJobs(const std::vector<SlurmJobId>& ids, std::chrono::mi
     const auto now = Clock::now();
     summary.seconds = std::chrono::duration<double>(now - start).count();
     if (all_terminal) break;
+    // Back off while nothing changes (every poll is two scontrol processes, which a long sweep
+    // on a small node would otherwise pay thousands of times); poll quickly again after a change.
+    std::vector<std::string> states;
+    for (const auto& t : summary.tasks) states.push_back(t.state);
+    interval = states == last_states ? std::min(max_poll, interval * 3 / 2) : poll;
+    last_states = std::move(states);
     if (now >= deadline) {
       summary.status = SlurmWaitStatus::kTimedOut;
       summary.message = "timed out after " + std::to_string(summary.seconds) +
                         " s with tasks still pending or running";
       return summary;
     }
-    std::this_thread::sleep_for(std::min<Clock::duration>(poll, deadline - now));
+    std::this_thread::sleep_for(std::min<Clock::duration>(interval, deadline - now));
   }
   int failed = 0;
   std::string first_failure;

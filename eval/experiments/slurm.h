@@ -113,11 +113,14 @@ SlurmJobId SubmitDependent(SlurmJobId after_ok_of, const SlurmArrayJob& job, con
 /// after the controller's MinJobAge).
 std::vector<SlurmTaskState> JobStates(SlurmJobId id, const SlurmEnv& env);
 
-/// Polls JobStates of `ids` every `poll` until every task is terminal or `timeout` passes. A
-/// job pending with reason DependencyNeverSatisfied is cancelled with `scancel` (it would
-/// never run) and reported CANCELLED and in `cancelled`. Errors as JobStates.
+/// Polls JobStates of `ids` until every task is terminal or `timeout` passes: every `poll`
+/// after a state changed, backing off by 1.5x per unchanged poll up to `max_poll` (default:
+/// `poll`, i.e. a fixed interval). A job pending with reason DependencyNeverSatisfied is
+/// cancelled with `scancel` (it would never run) and reported CANCELLED and in `cancelled`.
+/// Errors as JobStates.
 SlurmWaitSummary WaitForJobs(const std::vector<SlurmJobId>& ids, std::chrono::milliseconds timeout,
                              const SlurmEnv& env,
-                             std::chrono::milliseconds poll = std::chrono::milliseconds(250));
+                             std::chrono::milliseconds poll = std::chrono::milliseconds(250),
+                             std::chrono::milliseconds max_poll = std::chrono::milliseconds(0));
 
 }  // namespace semnav::eval

@@ -1,18 +1,24 @@
 #include "eval/experiments/step_cache.h"
 
+#include <elf.h>
 #include <fcntl.h>
 #include <spawn.h>
 #include <sys/file.h>
+#include <sys/resource.h>
+#include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
+#include <bit>
 #include <cerrno>
 #include <cstdio>
 #include <chrono>
 #include <condition_variable>
 #include <cstring>
+#include <fstream>
 #include <iostream>
+#include <map>
 #include <mutex>
 #include <optional>
 #include <thread>
@@ -73,7 +79,8 @@ std::string LastLine(const fs::path& log) {
 
 struct SpawnResult {
   int exit_code = -1;
-  std::string error;  // the process could not be started
+  double cpu_s = 0.0;  // user + system CPU time of the process and the children it waited for
+  std::string error;   // the process could not be started
 };
 
 // Runs `exe argv...` with stdin from /dev/null, stdout into `out_file` (truncated) and stderr
@@ -98,13 +105,16 @@ SpawnResult Spawn(const fs::path& exe, const std::vector<std::string>& argv, con
     return result;
   }
   int status = 0;
-  while (::waitpid(pid, &status, 0) < 0) {
+  rusage usage{};
+  while (::wait4(pid, &status, 0, &usage) < 0) {
     if (errno != EINTR) {
-      result.error = std::string("waitpid: ") + std::strerror(errno);
+      result.error = std::string("wait4: ") + std::strerror(errno);
       return result;
     }
   }
   result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+  const auto seconds = [](const timeval& t) { return static_cast<double>(t.tv_sec) + 1e-6 * static_cast<double>(t.tv_usec); };
+  result.cpu_s = seconds(usage.ru_utime) + seconds(usage.ru_stime);
   return result;
 }
 
@@ -129,18 +139,100 @@ class FolderLock {
   int fd_ = -1;
 };
 
-// The recorded wall time when `dir` holds a complete step with `hash`.
-std::optional<double> DoneStep(const fs::path& dir, const std::string& hash) {
+struct DoneTimes {
+  double wall_s = 0.0;
+  double cpu_s = 0.0;
+};
+
+// The recorded wall and CPU times when `dir` holds a complete step with `hash`.
+std::optional<DoneTimes> DoneStep(const fs::path& dir, const std::string& hash) {
   const fs::path path = dir / "step.json";
   std::error_code ec;
   if (!fs::is_regular_file(path, ec)) return std::nullopt;
   try {
     const nlohmann::json j = nlohmann::json::parse(ReadFileCapped(path, kMaxStepJsonBytes));
     if (j.value("hash", "") != hash || j.value("exit_code", -1) != 0) return std::nullopt;
-    return j.value("wall_s", 0.0);
+    return DoneTimes{j.value("wall_s", 0.0), j.value("cpu_s", 0.0)};
   } catch (const std::exception&) {
     return std::nullopt;  // unreadable: redo the step
   }
+}
+
+
+std::string Hex(const unsigned char* bytes, std::size_t n) {
+  static constexpr char kDigits[] = "0123456789abcdef";
+  std::string out;
+  out.reserve(2 * n);
+  for (std::size_t i = 0; i < n; ++i) {
+    out += kDigits[bytes[i] >> 4];
+    out += kDigits[bytes[i] & 15];
+  }
+  return out;
+}
+
+// Reads `size` bytes at `offset`; false when the file is shorter.
+bool ReadAt(std::ifstream& in, std::uint64_t offset, void* out, std::size_t size) {
+  in.clear();
+  in.seekg(static_cast<std::streamoff>(offset));
+  in.read(static_cast<char*>(out), static_cast<std::streamsize>(size));
+  return static_cast<std::size_t>(in.gcount()) == size;
+}
+
+// The GNU build-id note of a 64-bit little-endian ELF file (hex), from its PT_NOTE segments;
+// "" when the file is not such an ELF file or has no build id. Every offset and size is
+// checked against the file size, so a truncated or odd file yields "" (then the caller
+// hashes the content), never a read out of bounds.
+std::string ElfBuildId(const fs::path& path, std::uint64_t file_size) {
+  if constexpr (std::endian::native != std::endian::little) return "";  // headers read as-is
+  std::ifstream in(path, std::ios::binary);
+  Elf64_Ehdr header{};
+  if (!in || !ReadAt(in, 0, &header, sizeof header)) return "";
+  if (std::memcmp(header.e_ident, ELFMAG, SELFMAG) != 0 || header.e_ident[EI_CLASS] != ELFCLASS64 ||
+      header.e_ident[EI_DATA] != ELFDATA2LSB || header.e_phentsize != sizeof(Elf64_Phdr) ||
+      header.e_phnum > 4096 || header.e_phoff > file_size ||
+      file_size - header.e_phoff < std::uint64_t{header.e_phnum} * sizeof(Elf64_Phdr)) {
+    return "";
+  }
+  constexpr std::uint64_t kMaxNoteBytes = std::uint64_t{1} << 20;
+  for (unsigned k = 0; k < header.e_phnum; ++k) {
+    Elf64_Phdr ph{};
+    if (!ReadAt(in, header.e_phoff + std::uint64_t{k} * sizeof ph, &ph, sizeof ph)) return "";
+    if (ph.p_type != PT_NOTE || ph.p_filesz > kMaxNoteBytes || ph.p_offset > file_size ||
+        file_size - ph.p_offset < ph.p_filesz) {
+      continue;
+    }
+    std::vector<unsigned char> notes(ph.p_filesz);
+    if (!ReadAt(in, ph.p_offset, notes.data(), notes.size())) continue;
+    const std::uint64_t align = ph.p_align == 8 ? 8 : 4;  // .note.gnu.property segments use 8
+    const auto padded = [align](std::uint64_t n) { return (n + align - 1) / align * align; };
+    std::uint64_t pos = 0;
+    while (pos <= notes.size() && notes.size() - pos >= sizeof(Elf64_Nhdr)) {
+      Elf64_Nhdr note{};
+      std::memcpy(&note, notes.data() + pos, sizeof note);
+      const std::uint64_t name_at = pos + sizeof note;
+      const std::uint64_t desc_at = name_at + padded(note.n_namesz);
+      if (desc_at > notes.size() || notes.size() - desc_at < note.n_descsz) break;
+      if (note.n_type == NT_GNU_BUILD_ID && note.n_namesz == 4 &&
+          std::memcmp(notes.data() + name_at, "GNU", 4) == 0 && note.n_descsz > 0) {
+        return Hex(notes.data() + desc_at, note.n_descsz);
+      }
+      pos = desc_at + padded(note.n_descsz);
+    }
+  }
+  return "";
+}
+
+std::string FileSha256(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path.string() + ": cannot read the executable to hash it");
+  Sha256 sha;
+  std::vector<char> block(std::size_t{1} << 20);
+  while (in) {
+    in.read(block.data(), static_cast<std::streamsize>(block.size()));
+    sha.Update(std::string_view(block.data(), static_cast<std::size_t>(in.gcount())));
+  }
+  if (in.bad()) throw InputError(path.string() + ": read error while hashing the executable");
+  return sha.HexDigest();
 }
 
 }  // namespace
@@ -172,9 +264,47 @@ std::string ContentHash(const std::vector<fs::path>& files) {
   return sha.HexDigest();
 }
 
-std::string StepHash(const Step& step, const std::vector<std::string>& input_hashes) {
+std::string ExecutableKey(const fs::path& path) {
+  struct Cached {
+    dev_t dev;
+    ino_t ino;
+    off_t size;
+    std::int64_t mtime_ns;
+    std::string key;
+  };
+  static std::mutex mutex;
+  static std::map<std::string, Cached> cache;  // by absolute path
+  struct stat st {};
+  if (::stat(path.c_str(), &st) != 0) {
+    throw InputError(path.string() + ": cannot stat the executable: " + std::strerror(errno));
+  }
+  if (!S_ISREG(st.st_mode)) throw InputError(path.string() + ": the executable is not a regular file");
+  const std::int64_t mtime_ns = std::int64_t{st.st_mtim.tv_sec} * 1000000000 + st.st_mtim.tv_nsec;
+  const std::string name = fs::absolute(path).lexically_normal().string();
+  const std::lock_guard<std::mutex> guard(mutex);
+  if (const auto it = cache.find(name); it != cache.end()) {
+    const Cached& c = it->second;
+    if (c.dev == st.st_dev && c.ino == st.st_ino && c.size == st.st_size && c.mtime_ns == mtime_ns) return c.key;
+  }
+  const auto size = static_cast<std::uint64_t>(st.st_size);
+  const std::string build_id = ElfBuildId(path, size);
+  std::string key = build_id.empty() ? "sha256:" + FileSha256(path)
+                                     : "elf-build-id:" + build_id + ";size:" + std::to_string(size);
+  cache[name] = Cached{st.st_dev, st.st_ino, st.st_size, mtime_ns, key};
+  return key;
+}
+
+fs::path StepExecutable(const fs::path& executable) {
+  // Not the resolved path: a child spawned from /proc/self/exe runs this very binary even when
+  // the file was rebuilt (replaced) while the run goes on, so its steps match their hashes.
+  return executable.empty() ? fs::path("/proc/self/exe") : executable;
+}
+
+std::string StepHash(const Step& step, const std::vector<std::string>& input_hashes,
+                     const std::string& executable_key) {
   Sha256 sha;
-  sha.Update("semnav-step-v1\n" + step.kind + "\n");
+  sha.Update("semnav-step-v2\n" + step.kind + "\n");
+  sha.Update("executable:" + executable_key + "\n");
   for (const StepCommand& c : step.commands) {
     sha.Update("command\n");
     for (const StepArg& a : c.args) {
@@ -199,7 +329,7 @@ std::size_t StepPlan::Add(Step step) {
     }
   }
   for (std::size_t i : step.inputs) SEMNAV_CHECK_LT(i, steps_.size());
-  step.hash = StepHash(step, hashes);
+  step.hash = StepHash(step, hashes, executable_key_);
   for (std::size_t i = 0; i < steps_.size(); ++i) {
     if (steps_[i].hash == step.hash) return i;
   }
@@ -252,10 +382,10 @@ RunStepsSummary RunSteps(const StepPlan& plan, const fs::path& out_dir, const Ru
   std::error_code ec;
   fs::create_directories(steps_dir, ec);
   if (ec) throw InputError(steps_dir.string() + ": cannot create: " + ec.message());
-  fs::path exe = options.executable;
-  if (exe.empty()) {
-    exe = fs::read_symlink("/proc/self/exe", ec);
-    if (ec) throw InternalError("cannot resolve /proc/self/exe: " + ec.message());
+  const fs::path exe = StepExecutable(options.executable);
+  if (const std::string key = ExecutableKey(exe); key != plan.executable_key()) {
+    throw InternalError("RunSteps: the plan was hashed for executable '" + plan.executable_key() + "' but " +
+                        exe.string() + " is '" + key + "'");
   }
 
   std::vector<fs::path> dirs(n);
@@ -292,9 +422,10 @@ RunStepsSummary RunSteps(const StepPlan& plan, const fs::path& out_dir, const Ru
     int spawned = 0;
     try {
       const FolderLock lock(steps_dir / (plan.FolderName(i) + ".lock"));
-      if (const auto wall = DoneStep(dirs[i], step.hash)) {
+      if (const auto done = DoneStep(dirs[i], step.hash)) {
         outcome.status = StepStatus::kCached;
-        outcome.wall_s = *wall;
+        outcome.wall_s = done->wall_s;
+        outcome.cpu_s = done->cpu_s;
       } else {
         fs::remove_all(dirs[i]);
         fs::create_directories(dirs[i]);
@@ -310,7 +441,8 @@ RunStepsSummary RunSteps(const StepPlan& plan, const fs::path& out_dir, const Ru
                                       dirs[i] / "stderr.log");
           ++spawned;
           const double c_wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - c0).count();
-          commands.push_back({{"argv", argv}, {"exit_code", r.exit_code}, {"wall_s", c_wall}});
+          outcome.cpu_s += r.cpu_s;
+          commands.push_back({{"argv", argv}, {"exit_code", r.exit_code}, {"wall_s", c_wall}, {"cpu_s", r.cpu_s}});
           if (!r.error.empty() || r.exit_code != 0) {
             outcome.status = StepStatus::kFailed;
             outcome.exit_code = r.exit_code;
@@ -322,7 +454,8 @@ RunStepsSummary RunSteps(const StepPlan& plan, const fs::path& out_dir, const Ru
         outcome.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
         nlohmann::json record = {{"kind", step.kind},        {"label", step.label},
                                  {"hash", step.hash},        {"commands", commands},
-                                 {"exit_code", outcome.exit_code}, {"wall_s", outcome.wall_s}};
+                                 {"exit_code", outcome.exit_code}, {"wall_s", outcome.wall_s},
+                                 {"cpu_s", outcome.cpu_s}};
         if (outcome.status == StepStatus::kFailed) {
           record["message"] = outcome.message;
           WriteFileAtomic(dirs[i] / "failure.json", record.dump(2) + "\n");

@@ -10,7 +10,10 @@
 //    re-hashes everything downstream, wherever OUT is),
 //  - a config file is "{file:<SHA-256 of its content and of the files it reads>}" (so the path
 //    does not matter, the content does).
-// A step is done when its folder has `step.json` (argv, hash, exit codes, wall time), written
+//  - the executable that runs the commands enters as its ExecutableKey (its ELF build id and
+//    size, or the SHA-256 of its content), so a rebuilt semnav never reuses results of the
+//    old one.
+// A step is done when its folder has `step.json` (argv, hash, exit codes, wall and CPU time), written
 // atomically after every command exited 0; a rerun skips done steps, so rerunning after an
 // interruption resumes. A step that is not done is redone from an empty folder. A failed step
 // gets `failure.json` instead (and is retried on the next run); steps that need it are
@@ -19,6 +22,7 @@
 // tasks sharing a drive) do each step once.
 
 #include <cstddef>
+#include <utility>
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -66,9 +70,25 @@ StepArg FileArg(const std::filesystem::path& path,
 /// readable regular file.
 std::string ContentHash(const std::vector<std::filesystem::path>& files);
 
-/// The steps of an experiment in dependency order (an input always precedes its users).
+/// What identifies the executable at `path` for the step hash: "elf-build-id:<hex>;size:<bytes>"
+/// for an ELF file with a GNU build-id note (the linker's SHA-1 over the whole output, so any
+/// change of code or data changes it; reading the note costs microseconds), else
+/// "sha256:<hex>" of its content (read in 1 MiB blocks; a script such as the test stub). Kept
+/// per process: recomputed only when the file's device, inode, size or mtime changed, so a
+/// `semnav run`/`sweep` process computes it once. Path-independent: a copy has the same key.
+/// Throws InputError when the file cannot be read.
+std::string ExecutableKey(const std::filesystem::path& path);
+
+/// The executable RunSteps starts: `executable`, or "/proc/self/exe" (the running program,
+/// even if its file was replaced since it started) when it is empty.
+std::filesystem::path StepExecutable(const std::filesystem::path& executable);
+
+/// The steps of an experiment in dependency order (an input always precedes its users), all
+/// hashed for one executable (its ExecutableKey).
 class StepPlan {
  public:
+  /// A plan whose steps will be run by the executable with this ExecutableKey.
+  explicit StepPlan(std::string executable_key) : executable_key_(std::move(executable_key)) {}
   /// Computes the step's hash (see the file comment) and appends it; returns its index. If a
   /// step with the same hash is already in the plan, returns that one's index instead (shared
   /// steps, e.g. one drive used by many sweep points). InternalError for an input index that
@@ -77,13 +97,18 @@ class StepPlan {
   const std::vector<Step>& steps() const { return steps_; }
   /// "<kind>-<first 16 hex of hash>": the step's folder name under OUT/steps.
   std::string FolderName(std::size_t index) const;
+  /// The ExecutableKey the steps were hashed with.
+  const std::string& executable_key() const { return executable_key_; }
 
  private:
+  std::string executable_key_;
   std::vector<Step> steps_;
 };
 
-/// The hash of a step as StepPlan::Add computes it, given its inputs' hashes.
-std::string StepHash(const Step& step, const std::vector<std::string>& input_hashes);
+/// The hash of a step as StepPlan::Add computes it, given its inputs' hashes and the
+/// ExecutableKey of the executable that runs it.
+std::string StepHash(const Step& step, const std::vector<std::string>& input_hashes,
+                     const std::string& executable_key);
 
 /// How a step ended in one RunSteps call.
 enum class StepStatus {
@@ -99,7 +124,8 @@ struct StepOutcome {
   StepStatus status = StepStatus::kNotRequested;
   std::filesystem::path dir;  // OUT/steps/<kind>-<hash16>
   int exit_code = 0;          // of the failing command (kFailed)
-  double wall_s = 0.0;        // of this run (kRan/kFailed) or as recorded (kCached)
+  double wall_s = 0.0;        // of this run (kRan/kFailed) or as recorded (kCached) [s]
+  double cpu_s = 0.0;         // user + system CPU of its commands, likewise [s]
   std::string message;        // kFailed: the command's last stderr line; kSkipped: the
                               // message of the failed step it needs (directly or not)
   std::string blocked_by;     // kSkipped: the label of that failed step
@@ -122,7 +148,9 @@ struct RunStepsSummary {
 };
 
 /// Runs the plan's steps under `out_dir`/steps (see the file comment). Never throws for a
-/// failing step (it is an outcome); throws InputError when the output folder is unusable.
+/// failing step (it is an outcome); throws InputError when the output folder is unusable and
+/// InternalError when the plan was hashed for another executable than the one that would run
+/// it (options.executable's ExecutableKey differs from plan.executable_key()).
 RunStepsSummary RunSteps(const StepPlan& plan, const std::filesystem::path& out_dir,
                          const RunStepsOptions& options);
 

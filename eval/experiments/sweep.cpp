@@ -1,6 +1,7 @@
 #include "eval/experiments/sweep.h"
 
 #include <chrono>
+#include <cstdio>
 #include <iostream>
 
 #include <nlohmann/json.hpp>
@@ -17,10 +18,12 @@ namespace fs = std::filesystem;
 
 constexpr int kExitFailed = 3;
 
-std::vector<std::string> SemnavSweepArgv(const fs::path& exe, const SweepRunOptions& run,
+// `exe --threads T sweep CONFIG -o OUT EXTRA... --set S...` (global options before the
+// subcommand, as RunSteps passes them).
+std::vector<std::string> SemnavSweepArgv(const fs::path& exe, const SweepRunOptions& run, int threads,
                                          const std::vector<std::string>& extra) {
-  std::vector<std::string> argv = {exe.string(), "sweep", fs::absolute(run.config_path).string(), "-o",
-                                   fs::absolute(run.out_dir).string()};
+  std::vector<std::string> argv = {exe.string(), "--threads", std::to_string(threads), "sweep",
+                                   fs::absolute(run.config_path).string(), "-o", fs::absolute(run.out_dir).string()};
   argv.insert(argv.end(), extra.begin(), extra.end());
   for (const std::string& s : run.set_args) {
     argv.push_back("--set");
@@ -33,13 +36,17 @@ int RunOnSlurm(const ExperimentOptions& options, const SweepRunOptions& run) {
   const int points = SweepPointCount(options);
   const fs::path out = fs::absolute(run.out_dir).lexically_normal();
   fs::create_directories(out / "slurm");
+  // The tasks run on other hosts (in general): they get the binary's real path.
   fs::path exe = run.steps.executable;
   if (exe.empty()) exe = fs::read_symlink("/proc/self/exe");
   const SlurmEnv env{run.slurm_conf};
+  // A task's steps use the CPUs Slurm gave it, not every core of the node (several tasks share
+  // a node); like the local --jobs split, the thread count does not change any result.
+  const int threads = run.threads > 0 ? run.threads : options.sweep.slurm_cpus_per_task;
 
   SlurmArrayJob array;
   array.name = "semnav-sweep-" + options.name;
-  array.command = SemnavSweepArgv(exe, run, {"--point-from-env", "--quiet"});
+  array.command = SemnavSweepArgv(exe, run, threads, {"--point-from-env", "--quiet"});
   array.array_size = points;
   array.cpus_per_task = options.sweep.slurm_cpus_per_task;
   array.output_pattern = (out / "slurm" / "point_%A_%a.out").string();
@@ -48,7 +55,7 @@ int RunOnSlurm(const ExperimentOptions& options, const SweepRunOptions& run) {
 
   SlurmArrayJob aggregate;
   aggregate.name = "semnav-sweep-" + options.name + "-report";
-  aggregate.command = SemnavSweepArgv(exe, run, {"--quiet"});
+  aggregate.command = SemnavSweepArgv(exe, run, threads, {"--quiet"});
   aggregate.output_pattern = (out / "slurm" / "aggregate_%j.out").string();
   aggregate.working_dir = array.working_dir;
   const SlurmJobId aggregate_id = SubmitDependent(array_id, aggregate, env);
@@ -56,8 +63,9 @@ int RunOnSlurm(const ExperimentOptions& options, const SweepRunOptions& run) {
     std::cerr << "[sweep] submitted " << points << " points as Slurm array " << array_id.value
               << ", aggregation job " << aggregate_id.value << " (afterok)\n";
   }
-  const SlurmWaitSummary wait = WaitForJobs({array_id, aggregate_id},
-                                            std::chrono::minutes(options.sweep.slurm_timeout_min), env);
+  const SlurmWaitSummary wait =
+      WaitForJobs({array_id, aggregate_id}, std::chrono::minutes(options.sweep.slurm_timeout_min), env,
+                  std::chrono::milliseconds(250), std::chrono::milliseconds(3000));
   const SlurmTaskState* agg = nullptr;
   int array_failed = 0;
   for (const SlurmTaskState& t : wait.tasks) {
@@ -68,6 +76,17 @@ int RunOnSlurm(const ExperimentOptions& options, const SweepRunOptions& run) {
     std::cerr << "semnav: error: sweep on Slurm timed out after " << options.sweep.slurm_timeout_min
               << " min: " << wait.message << "\n";
     return kExitFailed;
+  }
+  // Each failed point by name, with the last line of its task's log (the task prints the
+  // failing step's error there).
+  for (const SlurmTaskState& t : wait.tasks) {
+    if (!(t.job == array_id) || t.state == "COMPLETED" || !t.task) continue;
+    const fs::path log = out / "slurm" / ("point_" + std::to_string(array_id.value) + "_" + std::to_string(*t.task) + ".out");
+    std::string why = LastLineOf(log);
+    if (why.empty()) why = "no log " + log.string();
+    std::cerr << "semnav: error: sweep point " << *t.task << " (" << SweepPointLabel(options, *t.task) << "): Slurm task "
+              << t.state << (t.state == "FAILED" ? " exit " + std::to_string(t.exit_code) : std::string()) << ": " << why
+              << "\n";
   }
   if (agg == nullptr || (agg->state != "COMPLETED" && agg->exit_code != 1)) {
     std::cerr << "semnav: error: sweep on Slurm failed (" << array_failed << " of " << points
@@ -97,6 +116,24 @@ int SweepPointCount(const ExperimentOptions& options) {
                           options.seeds.size());
 }
 
+std::string SweepPointLabel(const ExperimentOptions& options, int index) {
+  const int points = SweepPointCount(options);
+  if (index < 0 || index >= points) {
+    throw InputError("sweep point " + std::to_string(index) + ": the sweep has points 0.." + std::to_string(points - 1));
+  }
+  const SweepOptions& s = options.sweep;
+  auto i = static_cast<std::size_t>(index);
+  const std::uint64_t seed = options.seeds[i % options.seeds.size()];
+  i /= options.seeds.size();
+  const std::string& policy = s.policies[i % s.policies.size()];
+  i /= s.policies.size();
+  const double rate = s.label_error_rates[i % s.label_error_rates.size()];
+  i /= s.label_error_rates.size();
+  char rate_text[32];
+  std::snprintf(rate_text, sizeof rate_text, "%g", rate);
+  return s.drives[i] + " ler " + rate_text + " " + policy + " seed " + std::to_string(seed);
+}
+
 int RunSweep(const ExperimentOptions& options, const SweepRunOptions& run) {
   const int points = SweepPointCount(options);
   if (run.slurm) return RunOnSlurm(options, run);
@@ -106,7 +143,8 @@ int RunSweep(const ExperimentOptions& options, const SweepRunOptions& run) {
                        std::to_string(points - 1));
     }
     const fs::path out = fs::absolute(run.out_dir).lexically_normal();
-    const ExperimentPlan plan = BuildExperimentPlan(options, out, PlanMode::kSweep);
+    const ExperimentPlan plan = BuildExperimentPlan(options, out, PlanMode::kSweep,
+                                                    ExecutableKey(StepExecutable(run.steps.executable)));
     RunStepsOptions steps = run.steps;
     steps.subset = {plan.sweep.at(static_cast<std::size_t>(*run.point)).step};
     const RunStepsSummary summary = RunSteps(plan.steps, out, steps);
@@ -132,7 +170,17 @@ int RunSweep(const ExperimentOptions& options, const SweepRunOptions& run) {
             << summary.steps.skipped << " skipped\n";
   std::cout << FormatGateTable(summary.gates);
   std::cout << "report: " << (fs::absolute(run.out_dir) / "report.html").string() << "\n";
-  return summary.exit_code;
+  // Failed points are an error of the sweep, as on Slurm (where a failed task is exit 3).
+  int failed = 0, index = 0;
+  for (const nlohmann::json& p : summary.metrics["sweep"]["points"]) {
+    if (p.contains("error")) {
+      ++failed;
+      std::cerr << "semnav: error: sweep point " << index << " (" << SweepPointLabel(options, index)
+                << "): " << p["error"].get<std::string>() << "\n";
+    }
+    ++index;
+  }
+  return failed > 0 ? kExitFailed : summary.exit_code;
 }
 
 }  // namespace semnav::eval

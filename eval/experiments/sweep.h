@@ -30,6 +30,8 @@ struct SweepRunOptions {
   std::optional<int> point;            // run only this point (0-based)
   std::vector<std::string> set_args;   // the --set list, forwarded to Slurm tasks verbatim
   std::string slurm_conf;              // SLURM_CONF for the Slurm commands; "" = inherited
+  int threads = 0;                     // --threads of every Slurm task's steps; 0 = the
+                                       // sweep's slurm_cpus_per_task
   bool quiet = false;
 };
 
@@ -37,8 +39,14 @@ struct SweepRunOptions {
 /// experiment has no usable sweep section.
 int SweepPointCount(const ExperimentOptions& options);
 
+/// "ci_spring_morning ler 0.2 mode seed 1": the grid point `index` (drive x rate x policy x
+/// seed, in that order, as the plan and the Slurm array number them). InputError when out of
+/// range.
+std::string SweepPointLabel(const ExperimentOptions& options, int index);
+
 /// Runs the sweep as described above and returns the exit code: 0 ok (all gates pass), 1 a
-/// gate failed or is missing, 3 a point or Slurm job failed (the message on stderr).
+/// gate failed or is missing, 3 a point or Slurm job failed (each failed point is named on
+/// stderr with its error; a whole local sweep still writes its report first).
 /// InputError for bad configs, an out-of-range point, or Slurm not reachable.
 int RunSweep(const ExperimentOptions& options, const SweepRunOptions& run);
 

@@ -134,7 +134,18 @@ TEST_CASE("RunExperiment: tables beside the paper, unavailable tables, gates and
   const fs::path out = dir / "out";
   const std::string md = Slurp(out / "report.md");
   CHECK_THAT(md, Contains("not available (step failed: semnav: internal error: 'map' is not implemented yet)"));
-  CHECK_THAT(md, Contains("| test_drive | drift_pct | 3.000 ± 0.000 | 2.000 ± 0.000 | +33.3 % | 1.610 | 1.523 | +5.4 % |"));
+  CHECK_THAT(md, Contains("| test_drive | drift_pct ↓ | 3.000 ± 0.000 | 2.000 ± 0.000 | +33.3 % | 1.610 | 1.523 | +5.4 % |"));
+  // Higher-is-better metrics: the improvement is positive when "with" is higher (0.8 -> 0.9),
+  // negative when it is lower (recall 1.0 -> 0.95).
+  CHECK(odo["ours"]["gate_precision"]["improvement_pct"].get<double>() == Approx(12.5));
+  CHECK(odo["ours"]["gate_recall"]["improvement_pct"].get<double>() == Approx(-5.0));
+  CHECK(odo["ours"]["final_error_m"]["improvement_pct"].get<double>() == Approx(25.0));
+  CHECK(m["tables"]["odometry"]["better"]["gate_recall"] == "higher");
+  CHECK(m["tables"]["odometry"]["better"]["drift_pct"] == "lower");
+  CHECK_THAT(md, Contains("| test_drive | gate_precision ↑ | 0.800 ± 0.000 | 0.900 ± 0.000 | +12.5 % |"));
+  CHECK_THAT(md, Contains("| test_drive | gate_recall ↑ | 1.000 ± 0.000 | 0.950 ± 0.000 | -5.0 % |"));
+  CHECK_THAT(md, Contains("positive when with selection is better"));
+  CHECK_THAT(m["executable"]["key"].get<std::string>(), Catch::StartsWith("sha256:"));  // the stub script
   CHECK_THAT(Slurp(out / "report.html"), Contains("<table>"));
   CHECK(nlohmann::json::parse(Slurp(out / "metrics.json"))["gates"].size() == 3);
 
@@ -144,6 +155,20 @@ TEST_CASE("RunExperiment: tables beside the paper, unavailable tables, gates and
   CHECK(again.steps.cached == 7);
   CHECK(test::StubCalls(dir) == calls + 2);
   CHECK(again.metrics["metrics"] == s.metrics["metrics"]);
+}
+
+TEST_CASE("RelativeImprovementPct: positive when 'with' is better, whatever the metric's direction",
+          "[experiments]") {
+  CHECK(*RelativeImprovementPct("rms_m", 2.0, 1.5) == Approx(25.0));
+  CHECK(*RelativeImprovementPct("drift_pct", 2.0, 3.0) == Approx(-50.0));
+  CHECK(*RelativeImprovementPct("gate_precision", 0.5, 0.6) == Approx(20.0));
+  CHECK(*RelativeImprovementPct("gate_recall", 0.8, 0.6) == Approx(-25.0));
+  CHECK_FALSE(RelativeImprovementPct("mean_m", 0.0, 1.0).has_value());
+  for (const char* m : {"rms_m", "median_m", "p90_m", "mean_m", "std_m", "ate_rmse_m", "drift_pct", "final_error_m"}) {
+    CHECK_FALSE(HigherIsBetter(m));
+  }
+  CHECK(HigherIsBetter("gate_precision"));
+  CHECK_THROWS_AS(HigherIsBetter("global_accuracy"), InternalError);  // not a compare-table metric
 }
 
 TEST_CASE("RunExperiment: a tightened gate and a missing metric fail with a table", "[experiments]") {
@@ -193,6 +218,37 @@ TEST_CASE("RunSweep: the grid runs through the cache, one point at a time or all
     CHECK_THAT(Slurp(e.path()), Contains("label_error_rate"));
   }
   CHECK(noise_files == 2);
+
+  // The labels of the grid points match the plan's order (the Slurm array's task ids).
+  const ExperimentPlan plan = BuildExperimentPlan(options, dir / "out", PlanMode::kSweep, "k");
+  REQUIRE(plan.sweep.size() == 8);
+  for (int i = 0; i < 8; ++i) {
+    CHECK(plan.steps.steps()[plan.sweep[static_cast<std::size_t>(i)].step].label ==
+          "odometry " + SweepPointLabel(options, i));
+  }
+  CHECK(SweepPointLabel(options, 3) == "test_drive ler 0 mode seed 2");
+  CHECK_THROWS_AS(SweepPointLabel(options, 8), InputError);
+}
+
+TEST_CASE("RunSweep: failed points make a local sweep exit 3, after its report", "[experiments]") {
+  const fs::path dir = test::TempDir("exp_sweep_fail");
+  const fs::path exe = test::WriteStubSemnav(dir);
+  ExperimentOptions options = Load(dir);
+  options.gates.clear();  // the table gates of ExperimentText have no metric in a sweep
+  SweepRunOptions run;
+  run.config_path = dir / "experiment.yaml";
+  run.out_dir = dir / "out";
+  run.steps = StubRun(dir, exe).steps;
+  run.quiet = true;
+  ::setenv("SEMNAV_STUB_FAIL_DRIVE", "1", 1);
+  const int code = RunSweep(options, run);
+  ::unsetenv("SEMNAV_STUB_FAIL_DRIVE");
+  CHECK(code == 3);
+  const std::string md = Slurp(dir / "out" / "report.md");
+  CHECK_THAT(md, Contains("Sweep points without numbers"));
+  CHECK_THAT(md, Contains("stub drive failure"));
+  // Fixed: the next run redoes the drive and every point.
+  CHECK(RunSweep(options, run) == 0);
 }
 
 }  // namespace semnav::eval

@@ -11,6 +11,7 @@
 #include <sstream>
 
 #include "nav/core/errors.h"
+#include "test/eval/experiments/local_cluster.h"
 #include "test/support/process.h"
 
 namespace fs = std::filesystem;
@@ -20,6 +21,7 @@ using semnav::eval::SlurmEnv;
 using semnav::eval::SlurmJobId;
 using semnav::eval::SlurmTaskState;
 using semnav::eval::SlurmWaitStatus;
+using semnav::test::LocalCluster;
 
 namespace {
 
@@ -29,49 +31,6 @@ std::string Slurp(const fs::path& path) {
   os << in.rdbuf();
   return os.str();
 }
-
-bool OnPath(const std::string& program) {
-  const char* path = std::getenv("PATH");
-  std::stringstream ss(path ? path : "");
-  std::string dir;
-  while (std::getline(ss, dir, ':')) {
-    if (!dir.empty() && ::access((fs::path(dir) / program).c_str(), X_OK) == 0) return true;
-  }
-  return false;
-}
-
-// Starts scripts/slurm/local-cluster into a fresh state folder and stops it in all cases.
-class LocalCluster {
- public:
-  LocalCluster() : state_dir_(semnav::test::TempDir("slurm")) {
-    const auto start = std::chrono::steady_clock::now();
-    const auto r = semnav::test::RunCommand(Script() + " start '" + state_dir_.string() + "'");
-    start_seconds_ =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    if (r.exit_code != 0) {
-      Stop();  // FAIL throws out of the constructor, so the destructor would not run
-      FAIL("local-cluster start failed (exit " << r.exit_code << "): " << r.err << r.out);
-    }
-  }
-  LocalCluster(const LocalCluster&) = delete;
-  LocalCluster& operator=(const LocalCluster&) = delete;
-  ~LocalCluster() { Stop(); }
-  SlurmEnv Env() const { return SlurmEnv{(state_dir_ / "slurm.conf").string()}; }
-  double StartSeconds() const { return start_seconds_; }
-
- private:
-  void Stop() {
-    const auto r = semnav::test::RunCommand(Script() + " stop '" + state_dir_.string() + "'");
-    if (r.exit_code != 0) std::cerr << "local-cluster stop failed: " << r.err << "\n";
-    std::error_code ec;
-    fs::remove_all(state_dir_, ec);
-  }
-  static std::string Script() {
-    return "'" + (semnav::test::SourceDir() / "scripts/slurm/local-cluster").string() + "'";
-  }
-  fs::path state_dir_;
-  double start_seconds_ = 0.0;
-};
 
 const SlurmTaskState* FindTask(const std::vector<SlurmTaskState>& tasks, SlurmJobId job,
                                std::optional<int> task) {
@@ -235,12 +194,8 @@ TEST_CASE("SubmitArray: a missing sbatch is a one-line InputError", "[slurm]") {
 TEST_CASE("Slurm: a job array with an afterok aggregation runs on the local cluster; a failed "
           "task leaves the aggregation cancelled",
           "[slurm][cluster]") {
-  if (!OnPath("sbatch") || !OnPath("slurmctld")) {
-    WARN("sbatch/slurmctld not installed (scripts/setup installs slurm-wlm); skipping");
-    return;
-  }
-  if (::geteuid() != 0) {
-    WARN("the local Slurm cluster needs root (munged, slurmd); skipping");
+  if (const std::string skip = semnav::test::SlurmSkipReason(); !skip.empty()) {
+    WARN(skip);
     return;
   }
   LocalCluster cluster;

@@ -1,5 +1,5 @@
-// The step engine: content/upstream hashing, skipping done steps, redoing interrupted ones,
-// failures and skips, parallel runs (with the stub semnav of stub_semnav.h).
+// The step engine: content/upstream/executable hashing, skipping done steps, redoing
+// interrupted ones, failures and skips, parallel runs (with the stub semnav of stub_semnav.h).
 
 #include "eval/experiments/step_cache.h"
 
@@ -7,7 +7,10 @@
 
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 
+#include "nav/core/errors.h"
+#include "nav/core/sha256.h"
 #include "test/eval/experiments/stub_semnav.h"
 
 namespace semnav::eval {
@@ -17,9 +20,17 @@ namespace fs = std::filesystem;
 
 void Write(const fs::path& path, const std::string& text) { std::ofstream(path) << text; }
 
-// drive (reads `config`) -> nav + eval (the odometry step), and a second drive-free step.
-StepPlan TwoStepPlan(const fs::path& config, const std::string& gate = "mode") {
-  StepPlan plan;
+std::string Slurp(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+// drive (reads `config`) -> nav + eval (the odometry step), hashed for `executable_key`.
+StepPlan TwoStepPlan(const fs::path& config, const std::string& gate = "mode",
+                     const std::string& executable_key = "test-executable") {
+  StepPlan plan(executable_key);
   Step drive;
   drive.kind = "drive";
   drive.label = "drive";
@@ -77,7 +88,7 @@ TEST_CASE("StepPlan: a step's hash follows its config's content and its inputs' 
 TEST_CASE("StepPlan: identical steps are shared", "[experiments]") {
   const fs::path dir = test::TempDir("step_share");
   Write(dir / "a.yaml", "x: 1\n");
-  StepPlan plan;
+  StepPlan plan("test-executable");
   Step s;
   s.kind = "drive";
   s.commands.push_back({{Lit("drive"), FileArg(dir / "a.yaml"), Lit("-o"), OwnDir("/drive")}, ""});
@@ -90,7 +101,7 @@ TEST_CASE("RunSteps: a rerun skips done steps and redoes an interrupted one", "[
   const fs::path dir = test::TempDir("step_rerun");
   const fs::path exe = test::WriteStubSemnav(dir);
   Write(dir / "a.yaml", "x: 1\n");
-  const StepPlan plan = TwoStepPlan(dir / "a.yaml");
+  const StepPlan plan = TwoStepPlan(dir / "a.yaml", "mode", ExecutableKey(exe));
   const fs::path out = dir / "out";
 
   const RunStepsSummary first = RunSteps(plan, out, StubOptions(exe));
@@ -117,7 +128,7 @@ TEST_CASE("RunSteps: a rerun skips done steps and redoes an interrupted one", "[
 
   // A changed upstream config reruns both steps.
   Write(dir / "a.yaml", "x: 2\n");
-  const RunStepsSummary fourth = RunSteps(TwoStepPlan(dir / "a.yaml"), out, StubOptions(exe));
+  const RunStepsSummary fourth = RunSteps(TwoStepPlan(dir / "a.yaml", "mode", ExecutableKey(exe)), out, StubOptions(exe));
   CHECK(fourth.ran == 2);
   CHECK(fourth.cached == 0);
 }
@@ -126,7 +137,7 @@ TEST_CASE("RunSteps: a failed step is recorded, its users skipped, and retried n
   const fs::path dir = test::TempDir("step_fail");
   const fs::path exe = test::WriteStubSemnav(dir);
   Write(dir / "a.yaml", "x: 1\n");
-  StepPlan plan = TwoStepPlan(dir / "a.yaml");
+  StepPlan plan = TwoStepPlan(dir / "a.yaml", "mode", ExecutableKey(exe));
   Step map;
   map.kind = "map";
   map.label = "map";
@@ -165,7 +176,7 @@ TEST_CASE("RunSteps: parallel jobs give the same outcomes, and a subset runs onl
   const fs::path dir = test::TempDir("step_jobs");
   const fs::path exe = test::WriteStubSemnav(dir);
   Write(dir / "a.yaml", "x: 1\n");
-  StepPlan plan;
+  StepPlan plan(ExecutableKey(exe));
   std::vector<std::size_t> users;
   Step drive;
   drive.kind = "drive";
@@ -193,6 +204,71 @@ TEST_CASE("RunSteps: parallel jobs give the same outcomes, and a subset runs onl
     in >> gate;
     CHECK(gate == plan.steps()[u].label);
   }
+}
+
+TEST_CASE("StepPlan: the executable is part of every step's hash", "[experiments]") {
+  const fs::path dir = test::TempDir("step_exe_hash");
+  Write(dir / "a.yaml", "x: 1\n");
+  const StepPlan a = TwoStepPlan(dir / "a.yaml", "mode", "elf-build-id:aa;size:1");
+  const StepPlan b = TwoStepPlan(dir / "a.yaml", "mode", "elf-build-id:ab;size:1");
+  CHECK(a.executable_key() == "elf-build-id:aa;size:1");
+  CHECK(a.steps()[0].hash != b.steps()[0].hash);
+  CHECK(a.steps()[1].hash != b.steps()[1].hash);
+  CHECK(a.steps()[0].hash == TwoStepPlan(dir / "a.yaml", "mode", "elf-build-id:aa;size:1").steps()[0].hash);
+}
+
+TEST_CASE("ExecutableKey: an ELF file is keyed by its build id and size, anything else by its SHA-256",
+          "[experiments]") {
+  const fs::path dir = test::TempDir("exe_key");
+  // A real ELF executable of the system (Debian links everything with a GNU build id).
+  const fs::path elf = "/bin/true";
+  const std::string key = ExecutableKey(elf);
+  REQUIRE_THAT(key, Catch::StartsWith("elf-build-id:"));
+  CHECK_THAT(key, Catch::EndsWith(";size:" + std::to_string(fs::file_size(elf))));
+  // The same id as binutils reads, when it is installed.
+  const test::ProcessResult readelf = test::RunCommand("readelf -n " + elf.string() + " 2>/dev/null");
+  if (readelf.exit_code == 0) {
+    const auto at = readelf.out.find("Build ID: ");
+    REQUIRE(at != std::string::npos);
+    const std::string id = readelf.out.substr(at + 10, readelf.out.find('\n', at) - at - 10);
+    CHECK(key == "elf-build-id:" + id + ";size:" + std::to_string(fs::file_size(elf)));
+  }
+  CHECK(ExecutableKey("/bin/false") != key);  // another program
+  fs::copy_file(elf, dir / "copy");
+  CHECK(ExecutableKey(dir / "copy") == key);  // path-independent
+
+  // Not ELF (a script), or an ELF too short for its headers: the SHA-256 of the content.
+  Write(dir / "tool.sh", "#!/bin/sh\necho 1\n");
+  CHECK(ExecutableKey(dir / "tool.sh") == "sha256:" + Sha256Hex("#!/bin/sh\necho 1\n"));
+  Write(dir / "tool.sh", "#!/bin/sh\necho 22\n");  // "rebuilt": the per-process cache sees it
+  CHECK(ExecutableKey(dir / "tool.sh") == "sha256:" + Sha256Hex("#!/bin/sh\necho 22\n"));
+  const std::string head = Slurp(elf).substr(0, 100);
+  Write(dir / "truncated", head);
+  CHECK(ExecutableKey(dir / "truncated") == "sha256:" + Sha256Hex(head));
+  CHECK_THROWS_AS(ExecutableKey(dir / "missing"), InputError);
+}
+
+TEST_CASE("RunSteps: a rebuilt executable reruns the steps; a plan for another executable is refused",
+          "[experiments]") {
+  const fs::path dir = test::TempDir("step_rebuilt");
+  const fs::path exe = test::WriteStubSemnav(dir);
+  Write(dir / "a.yaml", "x: 1\n");
+  const fs::path out = dir / "out";
+  const StepPlan old_plan = TwoStepPlan(dir / "a.yaml", "mode", ExecutableKey(exe));
+  CHECK(RunSteps(old_plan, out, StubOptions(exe)).ran == 2);
+  CHECK(RunSteps(old_plan, out, StubOptions(exe)).cached == 2);
+
+  std::ofstream(exe, std::ios::app) << "# rebuilt\n";
+  const StepPlan new_plan = TwoStepPlan(dir / "a.yaml", "mode", ExecutableKey(exe));
+  CHECK(new_plan.steps()[0].hash != old_plan.steps()[0].hash);
+  const RunStepsSummary rerun = RunSteps(new_plan, out, StubOptions(exe));
+  CHECK(rerun.ran == 2);
+  CHECK(rerun.cached == 0);
+  CHECK_THROWS_AS(RunSteps(old_plan, out, StubOptions(exe)), InternalError);
+  // step.json records the CPU time of its commands.
+  const std::string record = Slurp(rerun.outcomes[1].dir / "step.json");
+  CHECK_THAT(record, Catch::Contains("\"cpu_s\""));
+  CHECK(rerun.outcomes[1].cpu_s >= 0.0);
 }
 
 TEST_CASE("ChildArgs: steps run quietly and share the cores", "[experiments]") {
