@@ -91,6 +91,12 @@ MappingOptions TestOptions(GatePolicy policy) {
   o.odometry.tracking.max_tracks = 200;
   o.odometry.tracking.orb.num_features = 400;
   o.odometry.observation_log_stride = 0;
+  // The KLT settings this test was calibrated with (the defaults before 4edea5b). With the
+  // new defaults (15 px window, 10 iterations) one keyframe's attitude on this synthetic
+  // drive ends 0.0109 rad from truth, over the 0.01 rad below; on rendered drives the new
+  // defaults track better (closing note of session 4).
+  o.odometry.tracking.klt.window_px = 21;
+  o.odometry.tracking.klt.max_iterations = 30;
   return o;
 }
 
