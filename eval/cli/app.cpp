@@ -17,6 +17,12 @@ std::vector<ConfigOverride> Context::Overrides() const {
   return overrides;
 }
 
+ConfigDocument Context::Config(const std::string& path) const {
+  ConfigDocument doc = path.empty() ? ConfigDocument::Empty() : ConfigDocument::FromFile(path);
+  doc.ApplyOverrides(Overrides());
+  return doc;
+}
+
 void Context::RejectOverrides(const std::string& command) const {
   if (!global.set.empty()) {
     throw InputError("--set " + global.set.front() + ": '" + command + "' takes no config");

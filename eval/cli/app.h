@@ -32,6 +32,9 @@ struct Context {
 
   /// The parsed --set overrides; throws InputError on a malformed one.
   std::vector<ConfigOverride> Overrides() const;
+  /// The command's config: the file at `path` (empty document for "") with the --set
+  /// overrides applied. InputError for a missing or malformed file or override.
+  ConfigDocument Config(const std::string& path) const;
   /// For commands without a config: --set given there is bad input, not silently ignored.
   void RejectOverrides(const std::string& command) const;
 

@@ -45,9 +45,7 @@ nlohmann::json Stats(const std::vector<double>& v) {
 }
 
 void BenchNav(const BenchNavArgs& a, const Context& context) {
-  ConfigDocument doc = a.config.empty() ? ConfigDocument::Empty() : ConfigDocument::FromFile(a.config);
-  doc.ApplyOverrides(context.Overrides());
-  OdometryOptions options = ReadOdometryOptions(doc);
+  OdometryOptions options = ReadOdometryOptions(context.Config(a.config));
   if (const auto policy = GateFlag(a.gate)) options.gate.policy = *policy;
   options.Validate();
   const LabelNoise label_noise = LoadLabelNoise(a.noise, a.seed);

@@ -105,10 +105,7 @@ std::string CommandLine(const MapArgs& a, const Context& context) {
 void RunMap(const MapArgs& args, const Context& context) {
   if (args.drive.empty()) throw InputError("map: the DRIVE folder is required");
   if (args.output.empty()) throw InputError("map: -o MAP.sqlite is required");
-  ConfigDocument doc = args.config.empty() ? ConfigDocument::Empty()
-                                           : ConfigDocument::FromFile(args.config);
-  doc.ApplyOverrides(context.Overrides());
-  MappingOptions options = ReadMappingOptions(doc);
+  MappingOptions options = ReadMappingOptions(context.Config(args.config));
   if (const auto policy = GateFlag(args.gate)) options.odometry.gate.policy = *policy;
   options.Validate();
 

@@ -129,10 +129,7 @@ std::string FormatMapMatches(const std::vector<KeyframeMatchRecord>& records) {
 
 // `nav --map`: GPS-denied navigation against a pre-built landmark map (nav/localization).
 void RunNavMap(const NavArgs& args, const Context& context) {
-  ConfigDocument doc = args.config.empty() ? ConfigDocument::Empty()
-                                           : ConfigDocument::FromFile(args.config);
-  doc.ApplyOverrides(context.Overrides());
-  LocalizationOptions options = ReadLocalizationOptions(doc);
+  LocalizationOptions options = ReadLocalizationOptions(context.Config(args.config));
   if (const auto policy = GateFlag(args.gate)) {
     options.gate.policy = *policy;
     options.odometry.gate.policy = *policy;
@@ -256,10 +253,7 @@ void RunNavMap(const NavArgs& args, const Context& context) {
 
 void RunNav(const NavArgs& args, const Context& context) {
   if (!args.map.empty()) return RunNavMap(args, context);
-  ConfigDocument doc = args.config.empty() ? ConfigDocument::Empty()
-                                           : ConfigDocument::FromFile(args.config);
-  doc.ApplyOverrides(context.Overrides());
-  OdometryOptions options = ReadOdometryOptions(doc);
+  OdometryOptions options = ReadOdometryOptions(context.Config(args.config));
   if (const auto policy = GateFlag(args.gate)) options.gate.policy = *policy;
   options.Validate();
 
