@@ -40,6 +40,38 @@ void ParallelRows(int height, F&& row_function) {
   });
 }
 
+// Full-image working arrays of one Process() call. Their pages are reused from call to call
+// on a thread (see ScratchLease): allocating ~10 MB afresh per 640x480 frame cost more in
+// page faults than the model itself. Contents never carry over: every array is written
+// before it is read in each call.
+struct Scratch {
+  std::vector<double> score;      // per pixel: selection score of the current stage, < 0: none
+  std::vector<double> label_u;    // per pixel: uniform for the confusion draw (pixel stage)
+  std::vector<std::uint8_t> edge, dilated_rows, near_edge;  // NearEdgeMask
+  std::vector<std::uint8_t> neighbour;  // per pixel: bleed label, kVoid: none
+  std::array<std::vector<Candidate>, kNumSemanticClasses> candidates;
+};
+
+// Takes the calling thread's Scratch for the lifetime of the lease and gives it back after.
+// The arrays are moved out, not referenced, so a Process() call nested on the same thread
+// (TBB may run another task on a thread that waits in parallel_for) gets its own, empty
+// arrays instead of sharing them.
+class ScratchLease {
+ public:
+  ScratchLease() : scratch_(std::move(Pool())) {}
+  ~ScratchLease() { Pool() = std::move(scratch_); }
+  ScratchLease(const ScratchLease&) = delete;
+  ScratchLease& operator=(const ScratchLease&) = delete;
+  Scratch& operator*() { return scratch_; }
+
+ private:
+  static Scratch& Pool() {
+    thread_local Scratch pool;
+    return pool;
+  }
+  Scratch scratch_;
+};
+
 void CheckInputs(const Image8& gt, const Image16& instances, std::int64_t frame_index) {
   if (frame_index < 0) {
     throw InputError("segmentation noise: frame index " + std::to_string(frame_index) +
@@ -72,9 +104,11 @@ void CheckInputs(const Image8& gt, const Image16& instances, std::int64_t frame_
 // neighbour has another non-void class, or that is such a neighbour): a cheap superset of
 // the pixels within distance w of another class, so the exact search can skip the rest.
 // (Classes separated only by a void gap are not edges: labels do not bleed across void.)
-std::vector<std::uint8_t> NearEdgeMask(const Image8& gt, int w) {
+// Written to scratch.near_edge; scratch.edge and scratch.dilated_rows are working space.
+void NearEdgeMask(const Image8& gt, int w, Scratch& scratch) {
   const int width = gt.width, height = gt.height;
-  std::vector<std::uint8_t> edge(gt.data.size(), 0);
+  std::vector<std::uint8_t>& edge = scratch.edge;
+  edge.assign(gt.data.size(), 0);
   for (int y = 0; y < height; ++y) {
     for (int x = 0; x < width; ++x) {
       const std::size_t i = static_cast<std::size_t>(y) * width + x;
@@ -89,7 +123,10 @@ std::vector<std::uint8_t> NearEdgeMask(const Image8& gt, int w) {
     }
   }
   // Separable dilation by a square of half-width w, with running counts.
-  std::vector<std::uint8_t> rows(gt.data.size(), 0), out(gt.data.size(), 0);
+  std::vector<std::uint8_t>& rows = scratch.dilated_rows;
+  std::vector<std::uint8_t>& out = scratch.near_edge;
+  rows.resize(gt.data.size());
+  out.resize(gt.data.size());
   for (int y = 0; y < height; ++y) {
     const std::uint8_t* e = &edge[static_cast<std::size_t>(y) * width];
     int count = 0;
@@ -100,17 +137,50 @@ std::vector<std::uint8_t> NearEdgeMask(const Image8& gt, int w) {
       rows[static_cast<std::size_t>(y) * width + x] = count > 0;
     }
   }
-  for (int x = 0; x < width; ++x) {
-    int count = 0;
-    for (int y = 0; y < std::min(w, height); ++y)
-      count += rows[static_cast<std::size_t>(y) * width + x];
-    for (int y = 0; y < height; ++y) {
-      if (y + w < height) count += rows[static_cast<std::size_t>(y + w) * width + x];
-      if (y - w - 1 >= 0) count -= rows[static_cast<std::size_t>(y - w - 1) * width + x];
-      out[static_cast<std::size_t>(y) * width + x] = count > 0;
+  // The vertical pass row by row (cache friendly), one running count per column.
+  std::vector<int> count(static_cast<std::size_t>(width), 0);
+  for (int y = 0; y < std::min(w, height); ++y) {
+    const std::uint8_t* r = &rows[static_cast<std::size_t>(y) * width];
+    for (int x = 0; x < width; ++x) count[x] += r[x];
+  }
+  for (int y = 0; y < height; ++y) {
+    if (y + w < height) {
+      const std::uint8_t* r = &rows[static_cast<std::size_t>(y + w) * width];
+      for (int x = 0; x < width; ++x) count[x] += r[x];
+    }
+    if (y - w - 1 >= 0) {
+      const std::uint8_t* r = &rows[static_cast<std::size_t>(y - w - 1) * width];
+      for (int x = 0; x < width; ++x) count[x] -= r[x];
+    }
+    std::uint8_t* o = &out[static_cast<std::size_t>(y) * width];
+    for (int x = 0; x < width; ++x) o[x] = count[x] > 0;
+  }
+}
+
+// One offset of the bleed search: (dx, dy) [px], d2 = dx^2 + dy^2, and di = dy * width + dx,
+// the same offset in the row-major pixel index.
+struct Offset {
+  int dx, dy, d2;
+  std::ptrdiff_t di;
+};
+
+// The offsets of the disc 0 < dx^2 + dy^2 <= w^2 (the centre has the pixel's own class) in
+// the order the bleed search tries them: by squared distance, ties in row-major scan order
+// (dy, then dx ascending). The first in-image offset whose pixel has another non-void class
+// is then the pixel a full row-major scan of the square keeping the first strictly nearest
+// one finds: the nearest, ties to the first in scan order.
+std::vector<Offset> BleedSearchOrder(int w, int width) {
+  std::vector<Offset> offsets;
+  for (int dy = -w; dy <= w; ++dy) {
+    for (int dx = -w; dx <= w; ++dx) {
+      const int d2 = dx * dx + dy * dy;
+      if (d2 > w * w || d2 == 0) continue;
+      offsets.push_back({dx, dy, d2, static_cast<std::ptrdiff_t>(dy) * width + dx});
     }
   }
-  return out;
+  std::stable_sort(offsets.begin(), offsets.end(),
+                   [](const Offset& a, const Offset& b) { return a.d2 < b.d2; });
+  return offsets;
 }
 
 }  // namespace
@@ -336,26 +406,39 @@ SegmentationNoiseFrame SegmentationNoise::Process(const Image8& gt, const Image1
     }
     std::sort(out.relabelled_instances.begin(), out.relabelled_instances.end());
     if (!chosen.empty()) {
+      // Instances come in runs of pixels: look the id up once per run.
+      const std::array<std::uint8_t, kNumSemanticClasses>* label = nullptr;  // of label_id
+      std::uint16_t label_id = 0;
       for (std::size_t i = 0; i < gt.data.size(); ++i) {
-        if (instances.data[i] == 0 || gt.data[i] == kVoid) continue;
-        const auto it = chosen.find(instances.data[i]);
-        if (it == chosen.end() || it->second[gt.data[i]] == kVoid) continue;
-        mark(i, it->second[gt.data[i]], NoiseMechanism::kInstance);
+        const std::uint16_t id = instances.data[i];
+        if (id == 0 || gt.data[i] == kVoid) continue;
+        if (id != label_id) {
+          const auto it = chosen.find(id);
+          label = it == chosen.end() ? nullptr : &it->second;
+          label_id = id;
+        }
+        if (label == nullptr || (*label)[gt.data[i]] == kVoid) continue;
+        mark(i, (*label)[gt.data[i]], NoiseMechanism::kInstance);
       }
     }
   }
 
   const internal::CellUniformFrame cells(stream_.Child("cells"), width, height,
                                          options_.blob_scale_px, tau, frame);
-  std::vector<double> score(gt.data.size(), -1.0);
-  std::array<std::vector<Candidate>, kNumSemanticClasses> candidates;
+  ScratchLease lease;
+  Scratch& scratch = *lease;
+  // Each stage writes score[i] for every pixel (< 0: not a candidate) before collect() reads it.
+  std::vector<double>& score = scratch.score;
+  score.resize(gt.data.size());
+  std::array<std::vector<Candidate>, kNumSemanticClasses>& candidates = scratch.candidates;
   for (int c = 0; c < kNumSemanticClasses; ++c) {
     if (budget[c] > 0) candidates[c].reserve(static_cast<std::size_t>(out.ground_truth_pixels[c]));
   }
-  auto collect = [&](auto&& eligible) {
+  // The pixels with score >= 0, by class in pixel order.
+  auto collect = [&] {
     for (auto& v : candidates) v.clear();
     for (std::size_t i = 0; i < gt.data.size(); ++i) {
-      if (score[i] >= 0.0 && eligible(i)) {
+      if (score[i] >= 0.0) {
         candidates[gt.data[i]].push_back({score[i], static_cast<std::int32_t>(i)});
       }
     }
@@ -373,26 +456,39 @@ SegmentationNoiseFrame SegmentationNoise::Process(const Image8& gt, const Image1
     // edge one class invades its neighbour (not both at once), and the side changes slowly.
     const internal::BlobFieldFrame direction(stream_.Child("bleed_direction"), width, height,
                                              2.0 * options_.blob_scale_px, tau, frame);
-    const std::vector<std::uint8_t> near_edge = NearEdgeMask(gt, w);
-    std::vector<std::uint8_t> neighbour(gt.data.size(), kVoid);
+    NearEdgeMask(gt, w, scratch);
+    const std::vector<std::uint8_t>& near_edge = scratch.near_edge;
+    const std::vector<Offset> search = BleedSearchOrder(w, width);
+    std::vector<std::uint8_t>& neighbour = scratch.neighbour;
+    neighbour.resize(gt.data.size());
     ParallelRows(height, [&](int y) {
       for (int x = 0; x < width; ++x) {
         const std::size_t i = static_cast<std::size_t>(y) * width + x;
         const std::uint8_t c = gt.data[i];
+        score[i] = -1.0;
+        neighbour[i] = kVoid;
         if (!near_edge[i] || !is_free(i) || cap[1][c] == 0) continue;
-        int best_d2 = w * w + 1;
+        // The nearest pixel of another non-void class (the first in search order).
+        int best_d2 = 0;
         std::uint8_t best_label = kVoid;
-        for (int dy = -w; dy <= w; ++dy) {
-          const int yy = y + dy;
-          if (yy < 0 || yy >= height) continue;
-          for (int dx = -w; dx <= w; ++dx) {
-            const int xx = x + dx;
-            const int d2 = dx * dx + dy * dy;
-            if (xx < 0 || xx >= width || d2 >= best_d2) continue;
+        if (x >= w && x < width - w && y >= w && y < height - w) {  // the disc is inside
+          const std::uint8_t* centre = &gt.data[i];
+          for (const Offset& d : search) {
+            const std::uint8_t o = centre[d.di];
+            if (o == c || o == kVoid) continue;
+            best_d2 = d.d2;
+            best_label = o;
+            break;
+          }
+        } else {
+          for (const Offset& d : search) {
+            const int xx = x + d.dx, yy = y + d.dy;
+            if (xx < 0 || xx >= width || yy < 0 || yy >= height) continue;
             const std::uint8_t o = gt(xx, yy);
             if (o == c || o == kVoid) continue;
-            best_d2 = d2;
+            best_d2 = d.d2;
             best_label = o;
+            break;
           }
         }
         if (best_label == kVoid || (direction.At(x, y) >= 0.5) != (c < best_label)) continue;
@@ -401,7 +497,7 @@ SegmentationNoiseFrame SegmentationNoise::Process(const Image8& gt, const Image1
             (w + 1.0 - std::sqrt(static_cast<double>(best_d2))) * (0.5 + modulation.At(x, y));
       }
     });
-    collect([&](std::size_t i) { return neighbour[i] != kVoid; });
+    collect();  // every score >= 0 has a neighbour label
     for (int c = 0; c < kNumSemanticClasses; ++c) {
       std::vector<Candidate>& v = candidates[c];
       const std::int64_t k = std::min<std::int64_t>(cap[1][c], static_cast<std::int64_t>(v.size()));
@@ -422,18 +518,19 @@ SegmentationNoiseFrame SegmentationNoise::Process(const Image8& gt, const Image1
       std::any_of(cap[2].begin(), cap[2].end(), [](std::int64_t v) { return v > 0; });
   if (any_pixel_cap) {
     const RandomStream pixel_stream = stream_.Child("pixel");
-    std::vector<double> label_u(gt.data.size(), 0.0);
-    std::fill(score.begin(), score.end(), -1.0);
+    std::vector<double>& label_u = scratch.label_u;
+    label_u.resize(gt.data.size());  // read only where score >= 0, written with it
     ParallelRows(height, [&](int y) {
       for (int x = 0; x < width; ++x) {
         const std::size_t i = static_cast<std::size_t>(y) * width + x;
+        score[i] = -1.0;
         if (!is_free(i) || cap[2][gt.data[i]] == 0) continue;
         RandomSequence r = pixel_stream.At(static_cast<std::uint64_t>(frame), i);
         score[i] = r.Uniform();
         label_u[i] = r.Uniform();
       }
     });
-    collect([&](std::size_t) { return true; });
+    collect();
     for (int c = 0; c < kNumSemanticClasses; ++c) {
       std::vector<Candidate>& v = candidates[c];
       const std::int64_t k = std::min<std::int64_t>(cap[2][c], static_cast<std::int64_t>(v.size()));
@@ -449,16 +546,29 @@ SegmentationNoiseFrame SegmentationNoise::Process(const Image8& gt, const Image1
   // blob field is highest; each Voronoi cell of the field gives its pixels one wrong class.
   const internal::BlobFieldFrame blob(stream_.Child("blob"), width, height, options_.blob_scale_px,
                                       tau, frame);
-  std::fill(score.begin(), score.end(), -1.0);
-  ParallelRows(height, [&](int y) {
-    for (int x = 0; x < width; ++x) {
-      const std::size_t i = static_cast<std::size_t>(y) * width + x;
-      const std::uint8_t c = gt.data[i];
-      if (!is_free(i) || budget[c] - used[c] <= 0) continue;
-      score[i] = blob.At(x, y);
+  std::array<bool, kNumSemanticClasses> has_budget{};  // class c still has pixels to place
+  for (int c = 0; c < kNumSemanticClasses; ++c) has_budget[c] = budget[c] - used[c] > 0;
+  tbb::parallel_for(tbb::blocked_range<int>(0, height), [&](const tbb::blocked_range<int>& r) {
+    std::vector<double> field(2 * static_cast<std::size_t>(width));  // the row, working space
+    for (int y = r.begin(); y != r.end(); ++y) {
+      double* row_score = &score[static_cast<std::size_t>(y) * width];
+      const std::uint8_t* row_gt = &gt.data[static_cast<std::size_t>(y) * width];
+      const std::uint8_t* row_mechanism = &out.mechanism.data[static_cast<std::size_t>(y) * width];
+      bool any = false;  // first mark the candidates with 0, then give them the field value
+      for (int x = 0; x < width; ++x) {
+        const bool candidate = row_gt[x] != kVoid && has_budget[row_gt[x]] &&
+                               row_mechanism[x] == static_cast<std::uint8_t>(NoiseMechanism::kNone);
+        row_score[x] = candidate ? 0.0 : -1.0;
+        any = any || candidate;
+      }
+      if (!any) continue;
+      blob.Row(y, field.data(), field.data() + width);
+      for (int x = 0; x < width; ++x) {
+        if (row_score[x] == 0.0) row_score[x] = field[x];
+      }
     }
   });
-  collect([&](std::size_t) { return true; });
+  collect();
   for (int c = 0; c < kNumSemanticClasses; ++c) {
     std::vector<Candidate>& v = candidates[c];
     const std::int64_t k =

@@ -51,7 +51,8 @@ struct SegmentationNoiseFrame {
 
 /// The segmentation-noise model of one configuration and seed. Immutable; Apply() is const
 /// and thread-safe. Randomness comes only from nav/core/random.h streams under
-/// "segmentation" of `seed`.
+/// "segmentation" of `seed`. Each thread that calls Process() keeps its working arrays
+/// (about 36 bytes per pixel of the largest frame, 11 MB at 640x480) for its next call.
 class SegmentationNoise {
  public:
   /// Validates the options (InputError naming the field) and precomputes the confusion CDFs.

@@ -1,5 +1,6 @@
 #include "sim/segmentation/internal/noise_fields.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "nav/core/errors.h"
@@ -48,29 +49,76 @@ ValueNoiseFrame::ValueNoiseFrame(const RandomStream& stream, int width, int heig
       }
     }
   }
+  columns_.resize(static_cast<std::size_t>(std::max(width, 0)));
+  for (int x = 0; x < width; ++x) {
+    const double u = (x + 0.5 + offset_x_) / scale_px_;
+    const int ix = static_cast<int>(u);  // u >= 0
+    columns_[x] = {ix, Fade(u - ix)};
+  }
 }
 
-double ValueNoiseFrame::Layer(int layer, double u, double v) const {
-  const int ix = static_cast<int>(u), iy = static_cast<int>(v);  // u, v >= 0
-  const double fx = Fade(u - ix), fy = Fade(v - iy);
-  const double* row0 = &lattice_[(static_cast<std::size_t>(layer) * ny_ + iy) * nx_];
+ValueNoiseFrame::Axis ValueNoiseFrame::YAxis(int y) const {
+  const double v = (y + 0.5 + offset_y_) / scale_px_;
+  const int iy = static_cast<int>(v);  // v >= 0
+  return {iy, Fade(v - iy)};
+}
+
+double ValueNoiseFrame::Layer(int layer, Axis x, Axis y) const {
+  const int ix = x.i;
+  const double* row0 = &lattice_[(static_cast<std::size_t>(layer) * ny_ + y.i) * nx_];
   const double* row1 = row0 + nx_;
-  const double a = row0[ix] + (row0[ix + 1] - row0[ix]) * fx;
-  const double b = row1[ix] + (row1[ix + 1] - row1[ix]) * fx;
-  return a + (b - a) * fy;
+  const double a = row0[ix] + (row0[ix + 1] - row0[ix]) * x.f;
+  const double b = row1[ix] + (row1[ix + 1] - row1[ix]) * x.f;
+  return a + (b - a) * y.f;
 }
 
 double ValueNoiseFrame::At(int x, int y) const {
-  const double u = (x + 0.5 + offset_x_) / scale_px_;
-  const double v = (y + 0.5 + offset_y_) / scale_px_;
-  const double l0 = Layer(0, u, v), l1 = Layer(1, u, v);
+  SEMNAV_CHECK(x >= 0 && static_cast<std::size_t>(x) < columns_.size());
+  const Axis ax = columns_[x], ay = YAxis(y);
+  const double l0 = Layer(0, ax, ay), l1 = Layer(1, ax, ay);
   return l0 + (l1 - l0) * time_fade_;
+}
+
+void ValueNoiseFrame::Row(int y, double* out) const {
+  // The arithmetic of At() per pixel (so the same doubles), with the lattice values and their
+  // differences hoisted out of each run of columns in one lattice cell.
+  const Axis ay = YAxis(y);
+  const double fy = ay.f, ft = time_fade_;
+  const double* p00 = &lattice_[static_cast<std::size_t>(ay.i) * nx_];  // layer 0, row iy
+  const double* p01 = p00 + nx_;                                        // layer 0, row iy + 1
+  const double* p10 = p00 + static_cast<std::size_t>(ny_) * nx_;        // layer 1, row iy
+  const double* p11 = p10 + nx_;                                        // layer 1, row iy + 1
+  const int width = Width();
+  for (int x = 0; x < width;) {
+    const int ix = columns_[x].i;
+    int end = x + 1;
+    while (end < width && columns_[end].i == ix) ++end;
+    const double c00 = p00[ix], d00 = p00[ix + 1] - p00[ix];
+    const double c01 = p01[ix], d01 = p01[ix + 1] - p01[ix];
+    const double c10 = p10[ix], d10 = p10[ix + 1] - p10[ix];
+    const double c11 = p11[ix], d11 = p11[ix + 1] - p11[ix];
+    for (; x < end; ++x) {
+      const double fx = columns_[x].f;
+      const double a0 = c00 + d00 * fx, b0 = c01 + d01 * fx;
+      const double l0 = a0 + (b0 - a0) * fy;
+      const double a1 = c10 + d10 * fx, b1 = c11 + d11 * fx;
+      const double l1 = a1 + (b1 - a1) * fy;
+      out[x] = l0 + (l1 - l0) * ft;
+    }
+  }
 }
 
 BlobFieldFrame::BlobFieldFrame(const RandomStream& stream, int width, int height, double scale_px,
                                double tau_frames, std::int64_t frame)
     : coarse_(stream.Child("coarse"), width, height, scale_px, tau_frames, frame),
       fine_(stream.Child("fine"), width, height, 0.5 * scale_px, tau_frames, frame) {}
+
+void BlobFieldFrame::Row(int y, double* out, double* scratch) const {
+  coarse_.Row(y, out);
+  fine_.Row(y, scratch);
+  const int width = coarse_.Width();
+  for (int x = 0; x < width; ++x) out[x] = (2.0 * out[x] + scratch[x]) / 3.0;
+}
 
 CellUniformFrame::CellUniformFrame(const RandomStream& stream, int width, int height,
                                    double cell_px, double tau_frames, std::int64_t frame)

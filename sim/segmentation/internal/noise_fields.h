@@ -20,17 +20,31 @@ class ValueNoiseFrame {
   ValueNoiseFrame(const RandomStream& stream, int width, int height, double scale_px,
                   double tau_frames, std::int64_t frame);
 
-  /// The field at pixel centre (x, y), in [0, 1).
+  /// The field at pixel centre (x, y), 0 <= x < width, 0 <= y < height, in [0, 1).
   double At(int x, int y) const;
 
+  /// The field of row y (0 <= y < height) at x = 0 .. width - 1 into out[0 .. width): the
+  /// same doubles as At(x, y), with the per-column lattice positions shared by the rows.
+  void Row(int y, double* out) const;
+
+  /// The image width the field was made for [px].
+  int Width() const { return static_cast<int>(columns_.size()); }
+
  private:
-  double Layer(int layer, double u, double v) const;
+  // Where a pixel column x (or row y) lies on the lattice: cell i, fade weight f in [0, 1].
+  struct Axis {
+    int i;
+    double f;
+  };
+  Axis YAxis(int y) const;
+  double Layer(int layer, Axis x, Axis y) const;
 
   double scale_px_;
   double offset_x_, offset_y_;   // random lattice origin, so octaves and streams do not align
   double time_fade_;             // interpolation weight of the second time layer
   int nx_ = 0, ny_ = 0;          // lattice points per row / column
   std::vector<double> lattice_;  // [layer][iy][ix]
+  std::vector<Axis> columns_;    // lattice cell and fade of each pixel column x
 };
 
 /// Two octaves of ValueNoiseFrame (spacing s and s/2, amplitudes 2/3 and 1/3): the blob
@@ -39,8 +53,12 @@ class BlobFieldFrame {
  public:
   BlobFieldFrame(const RandomStream& stream, int width, int height, double scale_px,
                  double tau_frames, std::int64_t frame);
-  /// The field at pixel (x, y), in [0, 1).
+  /// The field at pixel (x, y) (inside the image), in [0, 1).
   double At(int x, int y) const { return (2.0 * coarse_.At(x, y) + fine_.At(x, y)) / 3.0; }
+
+  /// The field of row y into out[0 .. width) (the same doubles as At); `scratch` holds
+  /// width doubles of working space.
+  void Row(int y, double* out, double* scratch) const;
 
  private:
   ValueNoiseFrame coarse_, fine_;

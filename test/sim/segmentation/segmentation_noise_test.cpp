@@ -5,6 +5,7 @@
 #include <map>
 #include <set>
 
+#include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 
 #include "sim/segmentation/metrics.h"
@@ -332,6 +333,59 @@ TEST_CASE("SegmentationNoise: deterministic per seed, per frame and at any threa
   tbb::task_arena(2).execute([&] { two_threads = a.Apply(f.labels, f.instances, k); });
   CHECK(one_thread == alone);
   CHECK(two_threads == alone);
+}
+
+// Every field of two Process() results is the same.
+void CheckSameFrame(const SegmentationNoiseFrame& a, const SegmentationNoiseFrame& b) {
+  CHECK(a.labels == b.labels);
+  CHECK(a.mechanism == b.mechanism);
+  CHECK(a.ground_truth_pixels == b.ground_truth_pixels);
+  CHECK(a.wrong_pixels == b.wrong_pixels);
+  CHECK(a.error_rate == b.error_rate);
+  CHECK(a.relabelled_instances == b.relabelled_instances);
+}
+
+TEST_CASE("SegmentationNoise: Process is the same whatever ran before it and concurrently",
+          "[segmentation][determinism]") {
+  // Process() reuses its working arrays between calls on a thread; a result must not depend
+  // on the frames (of other sizes) processed before it, nor on calls running at the same
+  // time on other threads or nested on the same one, nor on the thread count.
+  SegmentationNoiseOptions options = Preset("segnet");
+  options.weights = {0.2, 0.3, 0.1, 0.4};  // every mechanism
+  options.bleed_width_px = 4;
+  const SegmentationNoise noise(options, 17);
+  std::vector<std::pair<Image8, Image16>> cases;
+  for (int k : {3, 4, 5}) cases.emplace_back(Street()[k].labels, Street()[k].instances);
+  const test::StreetFrame big = test::MakeStreetFrame(2 * kWidth, 2 * kHeight, 6);
+  cases.emplace_back(big.labels, big.instances);
+  const test::StreetFrame small = test::MakeStreetFrame(160, 120, 7);
+  cases.emplace_back(small.labels, Image16());
+  const std::size_t n = cases.size();
+  auto process = [&](std::size_t k) {
+    return noise.Process(cases[k].first, cases[k].second, static_cast<std::int64_t>(k) + 3);
+  };
+  std::vector<SegmentationNoiseFrame> forward(n), backward(n), concurrent(n), nested(n);
+  tbb::task_arena(1).execute([&] {
+    for (std::size_t k = 0; k < n; ++k) forward[k] = process(k);
+  });
+  tbb::task_arena(2).execute([&] {
+    for (std::size_t k = n; k-- > 0;) backward[k] = process(k);
+    tbb::parallel_for(std::size_t{0}, n, [&](std::size_t k) { concurrent[k] = process(k); });
+    // Outer tasks whose Process() waits in its own parallel loops: a waiting thread may run
+    // another outer task, i.e. Process() nested in Process() on one thread.
+    tbb::parallel_for(std::size_t{0}, 4 * n, [&](std::size_t j) {
+      const std::size_t k = j % n;
+      SegmentationNoiseFrame f = process(k);
+      if (j < n) nested[k] = std::move(f);
+    });
+  });
+  for (std::size_t k = 0; k < n; ++k) {
+    INFO("case " << k);
+    CHECK(forward[k].wrong_pixels != std::array<std::int64_t, kNumSemanticClasses>{});
+    CheckSameFrame(forward[k], backward[k]);
+    CheckSameFrame(forward[k], concurrent[k]);
+    CheckSameFrame(forward[k], nested[k]);
+  }
 }
 
 TEST_CASE("SegmentationNoise: meets the budget on degenerate and random images",
