@@ -583,13 +583,19 @@ void SlidingWindowSmoother::MarginalizeOldest() {
       // observation set is projected onto the left nullspace of its landmark Jacobian
       // (the Schur complement of the point), and the difference of the information with and
       // without the k0 observation goes into the prior, so the observations that stay active
-      // are not counted twice.
+      // are not counted twice. The differences of all landmarks are summed on the window's
+      // poses and enter as one factor (one eigen-decomposition per marginalization, not one
+      // per landmark: the prior only sees J^T J and J^T r).
+      const int window = static_cast<int>(keyframes_.size());
+      Eigen::MatrixXd H_sum = Eigen::MatrixXd::Zero(6 * window, 6 * window);
+      Eigen::VectorXd b_sum = Eigen::VectorXd::Zero(6 * window);
+      std::vector<bool> informed(keyframes_.size(), false);
       for (const auto& [id, xy0] : k0.observations) {
         const Landmark& lm = landmarks_.at(id);
         if (!lm.triangulated || !lm.usable) continue;
-        std::vector<Keyframe*> observers;
-        for (const auto& kf : keyframes_) {
-          if (kf->observations.count(id)) observers.push_back(kf.get());
+        std::vector<int> observers;  // window positions, oldest first
+        for (int k = 0; k < window; ++k) {
+          if (keyframes_[k]->observations.count(id)) observers.push_back(k);
         }
         if (observers.size() < 2) continue;
         const int m = static_cast<int>(observers.size());
@@ -598,11 +604,12 @@ void SlidingWindowSmoother::MarginalizeOldest() {
         Eigen::VectorXd r(2 * m);
         bool ok = true;
         for (int k = 0; k < m && ok; ++k) {
+          Keyframe& observer = *keyframes_[observers[k]];
           const std::unique_ptr<ceres::CostFunction> cost(ReprojectionFactor::Create(
-              observers[k]->observations.at(id), rig_.body_from_cam, rig_.camera.fx,
-              rig_.camera.fy, options_.pixel_sigma_px));
+              observer.observations.at(id), rig_.body_from_cam, rig_.camera.fx, rig_.camera.fy,
+              options_.pixel_sigma_px));
           const LinearizedFactor f = LinearizeCostFunction(
-              *cost, loss_.get(), {observers[k]->pose.data(), lm.p_in_world.data()},
+              *cost, loss_.get(), {observer.pose.data(), lm.p_in_world.data()},
               {&pose_manifold_, nullptr}, {0, 1});
           ok = f.residual.size() == 2;
           if (!ok) break;
@@ -624,16 +631,41 @@ void SlidingWindowSmoother::MarginalizeOldest() {
           b = A.transpose() * e;
         };
         // observers[0] is k0 (the oldest keyframe comes first).
-        Eigen::MatrixXd H_all, H_rest, J;
-        Eigen::VectorXd b_all, b_rest, e;
+        Eigen::MatrixXd H_all, H_rest;
+        Eigen::VectorXd b_all, b_rest;
         projected_information(0, 2 * m, H_all, b_all);
         projected_information(2, 2 * m - 2, H_rest, b_rest);
-        if (!FactorFromInformation(H_all - H_rest, b_all - b_rest, J, e)) continue;
+        for (int u = 0; u < m; ++u) {
+          informed[observers[u]] = true;
+          b_sum.segment(6 * observers[u], 6) += b_all.segment(6 * u, 6) - b_rest.segment(6 * u, 6);
+          for (int w = 0; w < m; ++w) {
+            H_sum.block(6 * observers[u], 6 * observers[w], 6, 6) +=
+                H_all.block(6 * u, 6 * w, 6, 6) - H_rest.block(6 * u, 6 * w, 6, 6);
+          }
+        }
+      }
+      // The informed poses' rows and columns, in window order, as one factor.
+      std::vector<int> poses;
+      for (int k = 0; k < window; ++k) {
+        if (informed[k]) poses.push_back(k);
+      }
+      const int n = static_cast<int>(poses.size());
+      Eigen::MatrixXd H(6 * n, 6 * n);
+      Eigen::VectorXd b(6 * n);
+      for (int u = 0; u < n; ++u) {
+        b.segment(6 * u, 6) = b_sum.segment(6 * poses[u], 6);
+        for (int w = 0; w < n; ++w) {
+          H.block(6 * u, 6 * w, 6, 6) = H_sum.block(6 * poses[u], 6 * poses[w], 6, 6);
+        }
+      }
+      Eigen::MatrixXd J;
+      Eigen::VectorXd e;
+      if (n > 0 && FactorFromInformation(H, b, J, e)) {
         LinearizedFactor f;
         f.residual = e;
-        for (int k = 0; k < m; ++k) {
-          f.variables.push_back(var(observers[k]->pose.data(), BlockKind::kPose, k == 0));
-          f.jacobians.push_back(J.middleCols(6 * k, 6));
+        for (int u = 0; u < n; ++u) {
+          f.variables.push_back(var(keyframes_[poses[u]]->pose.data(), BlockKind::kPose, poses[u] == 0));
+          f.jacobians.push_back(J.middleCols(6 * u, 6));
         }
         factors.push_back(std::move(f));
       }
