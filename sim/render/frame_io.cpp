@@ -5,6 +5,7 @@
 
 #include "nav/core/errors.h"
 #include "nav/core/file_io.h"
+#include "scenes/png_encode.h"
 
 namespace semnav::sim {
 namespace {
@@ -27,21 +28,19 @@ std::string EncodeWithProxy(const std::string& name_for_format, OIIO::ImageSpec 
 }  // namespace
 
 // zlib level 1: noisy grey frames compress ~4% worse than at level 6 for several times less
-// encoding CPU (encoding was a third of a drive's CPU time at level 6).
-constexpr int kPngCompressionLevel = 1;
+// encoding CPU (encoding was a third of a drive's CPU time at level 6). Label and instance
+// values are not colours, so every frame PNG is tagged linear.
+constexpr scenes::PngEncodeOptions kFramePng{.compression_level = 1, .linear = true};
 
 std::string EncodePng8(int width, int height, int channels, const std::uint8_t* pixels) {
-  OIIO::ImageSpec spec(width, height, channels, OIIO::TypeDesc::UINT8);
-  spec.attribute("png:compressionLevel", kPngCompressionLevel);
-  spec.attribute("oiio:ColorSpace", "Linear");  // label and instance values are not colours
-  return EncodeWithProxy("frame.png", spec, pixels);
+  const std::vector<std::uint8_t> png = scenes::EncodePng(width, height, channels, pixels, kFramePng);
+  return std::string(png.begin(), png.end());
 }
 
 std::string EncodePng16(const Image16& image) {
-  OIIO::ImageSpec spec(image.width, image.height, 1, OIIO::TypeDesc::UINT16);
-  spec.attribute("png:compressionLevel", kPngCompressionLevel);
-  spec.attribute("oiio:ColorSpace", "Linear");
-  return EncodeWithProxy("frame.png", spec, image.data.data());
+  const std::vector<std::uint8_t> png =
+      scenes::EncodePng(image.width, image.height, 1, image.data.data(), kFramePng);
+  return std::string(png.begin(), png.end());
 }
 
 std::string EncodeExrDepth(const ImageF& depth_m) {

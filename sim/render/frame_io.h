@@ -14,9 +14,10 @@
 
 namespace semnav::sim {
 
-/// PNG bytes of an 8-bit image with 1 (grey) or 3 (RGB) interleaved channels.
+/// PNG bytes of an 8-bit image with 1 (grey) or 3 (RGB) interleaved channels (scenes::EncodePng,
+/// zlib level 1, tagged linear). Throws InternalError when encoding fails.
 std::string EncodePng8(int width, int height, int channels, const std::uint8_t* pixels);
-/// PNG bytes of a 16-bit grey image.
+/// PNG bytes of a 16-bit grey image, encoded like EncodePng8.
 std::string EncodePng16(const Image16& image);
 /// OpenEXR bytes of a float image (one channel "Z", ZIP compression, fixed DateTime).
 std::string EncodeExrDepth(const ImageF& depth_m);

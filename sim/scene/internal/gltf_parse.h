@@ -1,0 +1,39 @@
+#pragma once
+// The tinygltf step of scene loading: a JSON pre-check for what tinygltf 2.7.0 gets wrong or
+// reports without naming the element, and the tinygltf parse itself with file callbacks that
+// confine every external buffer and image to the scene folder (NOTES.md "Untrusted input").
+
+#include <cstdint>
+#include <filesystem>
+#include <span>
+#include <string>
+#include <string_view>
+
+#include <tiny_gltf.h>
+
+#include "sim/scene/loader.h"
+
+namespace semnav::sim::internal {
+
+/// Checks the glTF JSON `text` (of a .gltf file, or the JSON chunk of a GLB when `glb`) before
+/// tinygltf sees it: buffer and image uris (no schemes, no escape from the scene folder, after
+/// percent-decoding), buffers without uri (only buffer 0 of a GLB that has a BIN chunk,
+/// `has_bin`), zero-length buffers and index accessors without bufferView. Throws InputError
+/// naming `name` and the element (e.g. "scene.gltf: buffers[1]: byteLength must be at least
+/// 1"); invalid JSON or a non-object root is an InputError too.
+void PreCheckJson(std::string_view text, bool glb, bool has_bin, const std::string& name);
+
+/// Parses a pre-checked scene with tinygltf: `bytes` is a canonical GLB (CanonicalGlb) when
+/// `glb`, else the JSON text. External files are read only below `folder` (no symbolic-link
+/// escape, no working-directory fallback), each within options.max_file_bytes and all
+/// together, counting the `already_read_bytes` of the scene file, within
+/// options.max_total_bytes; writing is refused. Uri images keep their encoded bytes in
+/// Image::image (as_is) for DecodeImage; bufferView images are left for the caller to read.
+/// Throws InputError "<name>: <first line of the reason>" on any parser error, file-access
+/// violation or exception thrown inside tinygltf.
+tinygltf::Model ParseWithTinyGltf(std::span<const std::uint8_t> bytes, bool glb,
+                                  const std::filesystem::path& folder, const std::string& name,
+                                  const SceneLoadOptions& options,
+                                  std::uint64_t already_read_bytes);
+
+}  // namespace semnav::sim::internal
