@@ -20,6 +20,10 @@
 #include <filesystem>
 #include <iostream>
 #include <map>
+#include <optional>
+#include <vector>
+
+#include <Eigen/Cholesky>
 
 #include <nlohmann/json.hpp>
 
@@ -27,6 +31,7 @@
 #include "eval/metrics/trajectory_metrics.h"
 #include "nav/core/errors.h"
 #include "nav/core/file_io.h"
+#include "nav/core/geometry.h"
 #include "nav/core/semantic_class.h"
 #include "nav/core/time.h"
 #include "nav/core/trajectory.h"
@@ -150,6 +155,49 @@ nlohmann::json GateMetrics(const std::filesystem::path& run, const sim::Drive& d
           {"by_true_class", per_class}};
 }
 
+// Normalized estimation error squared of the keyframe poses against the truth (Bar-Shalom
+// et al. 2001, s 5.4), from <run>/pose_covariance.csv when the run wrote it: per keyframe
+// e^T P^-1 e with e = [p - p_true (world), Log(R_true^T R) (body)], the tangent of
+// nav/estimation/manifolds.h; a consistent estimator averages the dimension (3 position,
+// 3 rotation, 6 pose). null when the run has no covariances.
+nlohmann::json NeesMetrics(const std::filesystem::path& run, const Trajectory& truth) {
+  const std::filesystem::path path = run / "pose_covariance.csv";
+  if (!std::filesystem::exists(path)) return nullptr;
+  const std::vector<StampedPoseCovariance> covariances =
+      ParsePoseCovariances(ReadFileCapped(path, kMaxRunFileBytes), path.string());
+  const std::filesystem::path tum_path = run / "trajectory.tum";
+  const Trajectory estimate = ParseTum(ReadFileCapped(tum_path, kMaxRunFileBytes), tum_path.string());
+  std::map<std::int64_t, Rigid3d> estimate_at;
+  for (const StampedPose& p : estimate) estimate_at.emplace(p.t_ns, p.world_from_body);
+  std::vector<double> position, rotation, pose;
+  for (const StampedPoseCovariance& c : covariances) {
+    const auto it = estimate_at.find(c.t_ns);
+    const std::optional<Rigid3d> true_pose = PoseAt(truth, c.t_ns);
+    if (it == estimate_at.end() || !true_pose) continue;
+    Eigen::Matrix<double, 6, 1> e;
+    e.head<3>() = it->second.translation - true_pose->translation;
+    e.tail<3>() = LogSO3(true_pose->rotation.conjugate() * it->second.rotation);
+    const Eigen::LDLT<Eigen::Matrix<double, 6, 6>> full(c.covariance);
+    const Eigen::LDLT<Eigen::Matrix3d> p(c.covariance.topLeftCorner<3, 3>());
+    const Eigen::LDLT<Eigen::Matrix3d> r(c.covariance.bottomRightCorner<3, 3>());
+    if (full.info() != Eigen::Success || !full.isPositive() || !p.isPositive() || !r.isPositive()) continue;
+    position.push_back(e.head<3>().dot(p.solve(e.head<3>())));
+    rotation.push_back(e.tail<3>().dot(r.solve(e.tail<3>())));
+    pose.push_back(e.dot(full.solve(e)));
+  }
+  const auto mean = [](const std::vector<double>& v) {
+    double sum = 0.0;
+    for (double x : v) sum += x;
+    return v.empty() ? nlohmann::json(nullptr) : nlohmann::json(sum / static_cast<double>(v.size()));
+  };
+  return {{"keyframes", pose.size()},
+          {"position_mean", mean(position)},
+          {"rotation_mean", mean(rotation)},
+          {"pose_mean", mean(pose)},
+          {"position_median", position.empty() ? nlohmann::json(nullptr)
+                                               : nlohmann::json(eval::Percentile(position, 50.0))}};
+}
+
 void RunEval(const EvalArgs& args, const Context& context) {
   context.RejectOverrides("eval");
   const std::filesystem::path run(args.run);
@@ -206,6 +254,7 @@ void RunEval(const EvalArgs& args, const Context& context) {
   out["drift_segments"] = drift.segments;
   out["final_error_m"] = final_error >= 0 ? nlohmann::json(final_error) : nlohmann::json(nullptr);
   out["gate"] = GateMetrics(run, drive);
+  out["nees"] = NeesMetrics(run, truth);
   WriteFileAtomic(run / "metrics.json", out.dump(2) + "\n");
 
   if (args.json) {
@@ -237,6 +286,12 @@ void RunEval(const EvalArgs& args, const Context& context) {
             << num(out["gate"]["recall_decided"], "%.3f") << "), invalid rejected "
             << num(out["gate"]["invalid_rejection_rate"], "%.3f") << " ("
             << out["gate"]["scored"].get<std::int64_t>() << " tracks scored)\n";
+  if (out["nees"].is_object()) {
+    std::cout << "NEES    position " << num(out["nees"]["position_mean"], "%.2f") << " (3), rotation "
+              << num(out["nees"]["rotation_mean"], "%.2f") << " (3), pose "
+              << num(out["nees"]["pose_mean"], "%.2f") << " (6) over "
+              << out["nees"]["keyframes"].get<std::int64_t>() << " keyframes\n";
+  }
 }
 
 }  // namespace

@@ -6,7 +6,8 @@
 // from the drive's first ground-truth state (nav never reads truth itself; eval passes it).
 // Writes into RUN, each file atomically: trajectory.tum, trajectory.csv (EuRoC states, every
 // frame), gate_log.csv, track_observations.csv (for eval's gate precision/recall),
-// summary.json (drive, status, counts, timings) and config.yaml (effective config).
+// summary.json (drive, status, counts, timings), config.yaml (effective config) and, with
+// estimation.compute_latest_covariance, pose_covariance.csv (keyframe covariances for NEES).
 
 #include <algorithm>
 #include <chrono>
@@ -107,6 +108,13 @@ nlohmann::json CountsJson(const OdometryCounters& c) {
       {"tracks_frozen", c.tracks_frozen}};
 }
 
+// <run>/pose_covariance.csv when the smoother computed keyframe covariances
+// (estimation.compute_latest_covariance), for the NEES of `semnav eval`.
+void WritePoseCovariances(const std::filesystem::path& run, const OdometryResult& result) {
+  const std::vector<StampedPoseCovariance> covariances = result.PoseCovariances();
+  if (!covariances.empty()) WriteFileAtomic(run / "pose_covariance.csv", FormatPoseCovariances(covariances));
+}
+
 // Per-keyframe matcher figures (<run>/map_matches.csv).
 std::string FormatMapMatches(const std::vector<KeyframeMatchRecord>& records) {
   std::string text =
@@ -169,6 +177,7 @@ void RunNavMap(const NavArgs& args, const Context& context) {
   const std::filesystem::path run(args.output);
   WriteFileAtomic(run / "trajectory.tum", FormatTum(odometry.Poses()));
   WriteFileAtomic(run / "trajectory.csv", FormatEurocStates(odometry.States()));
+  WritePoseCovariances(run, odometry);
   WriteGateLog(run / "gate_log.csv", odometry.gate_log);
   WriteFileAtomic(run / "track_observations.csv", FormatTrackObservations(odometry.track_observations));
   WriteFileAtomic(run / "map_matches.csv", FormatMapMatches(result.keyframes));
@@ -290,6 +299,7 @@ void RunNav(const NavArgs& args, const Context& context) {
   const std::filesystem::path run(args.output);
   WriteFileAtomic(run / "trajectory.tum", FormatTum(result.Poses()));
   WriteFileAtomic(run / "trajectory.csv", FormatEurocStates(result.States()));
+  WritePoseCovariances(run, result);
   WriteGateLog(run / "gate_log.csv", result.gate_log);
   WriteFileAtomic(run / "track_observations.csv", FormatTrackObservations(result.track_observations));
   WriteFileAtomic(run / "config.yaml", EffectiveConfigYaml(options));

@@ -114,6 +114,38 @@ std::vector<StampedState> ParseEurocStates(std::string_view text, std::string_vi
   return out;
 }
 
+std::string FormatPoseCovariances(const std::vector<StampedPoseCovariance>& covariances) {
+  std::string out = "#timestamp [ns],36 entries of the 6x6 row-major covariance of [dp (m), dtheta (rad)]\n";
+  for (const StampedPoseCovariance& c : covariances) {
+    out += std::to_string(c.t_ns);
+    for (int r = 0; r < 6; ++r) {
+      for (int k = 0; k < 6; ++k) AppendExact(out, c.covariance(r, k));
+    }
+    out += "\n";
+  }
+  return out;
+}
+
+std::vector<StampedPoseCovariance> ParsePoseCovariances(std::string_view text,
+                                                        std::string_view source) {
+  std::vector<StampedPoseCovariance> out;
+  for (const CsvRow& row : ParseCsv(text, source, ',')) {
+    row.ExpectSize(37);
+    StampedPoseCovariance c;
+    c.t_ns = row.Int(0);
+    CheckIncreasing(row, out.empty() ? 0 : out.back().t_ns, c.t_ns, out.empty());
+    for (int r = 0; r < 6; ++r) {
+      for (int k = 0; k < 6; ++k) c.covariance(r, k) = row.Double(1 + 6 * r + k);
+    }
+    const double scale = c.covariance.cwiseAbs().maxCoeff();
+    if (!((c.covariance - c.covariance.transpose()).cwiseAbs().maxCoeff() <= 1e-9 * scale)) {
+      row.Fail("the covariance is not symmetric");
+    }
+    out.push_back(c);
+  }
+  return out;
+}
+
 std::string FormatKitti(const Trajectory& trajectory) {
   std::string out;
   if (trajectory.empty()) return out;

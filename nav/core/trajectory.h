@@ -7,6 +7,9 @@
 // - EuRoC ground truth (state_groundtruth_estimate0/data.csv): 17 columns, t [ns], p xyz,
 //   q wxyz (w FIRST), v xyz, bg xyz, ba xyz.
 // - KITTI: 12 numbers per line, the 3x4 row-major pose relative to the first pose.
+// - Pose covariances (pose_covariance.csv of a nav run): t [ns] and the 36 entries of a 6x6
+//   row-major covariance in the pose's tangent space [dp in world (m), dtheta on the body's
+//   right (rad)] (nav/estimation/manifolds.h).
 // Every parser rejects malformed rows with "file:line: ..." (nav/core/csv.h) and requires
 // strictly increasing timestamps.
 
@@ -46,6 +49,18 @@ Trajectory ParseTum(std::string_view text, std::string_view source);
 /// reads back to the same double, quaternions with w >= 0.
 std::string FormatEurocStates(const std::vector<StampedState>& states);
 std::vector<StampedState> ParseEurocStates(std::string_view text, std::string_view source);
+
+/// A pose covariance at a time, in the tangent space of the format comment above.
+struct StampedPoseCovariance {
+  std::int64_t t_ns = 0;
+  Eigen::Matrix<double, 6, 6> covariance = Eigen::Matrix<double, 6, 6>::Zero();
+};
+
+/// pose_covariance.csv text (header + 37 columns per row), numbers read back exactly.
+std::string FormatPoseCovariances(const std::vector<StampedPoseCovariance>& covariances);
+/// Parses it; rejects non-finite or asymmetric matrices and non-increasing stamps.
+std::vector<StampedPoseCovariance> ParsePoseCovariances(std::string_view text,
+                                                        std::string_view source);
 
 /// KITTI lines of the poses relative to the first: (P_0^-1 P_i) as 3x4 row-major.
 std::string FormatKitti(const Trajectory& trajectory);

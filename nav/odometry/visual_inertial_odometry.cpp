@@ -88,6 +88,14 @@ Trajectory OdometryResult::Poses() const {
   return poses;
 }
 
+std::vector<StampedPoseCovariance> OdometryResult::PoseCovariances() const {
+  std::vector<StampedPoseCovariance> out;
+  for (const OdometryFrame& f : frames) {
+    if (f.pose_covariance) out.push_back({f.state.t_ns, *f.pose_covariance});
+  }
+  return out;
+}
+
 struct VisualInertialOdometry::Impl {
   Impl(const OdometryOptions& o, const CameraRig& r, const Eigen::Vector3d& g, const NavState& init)
       : options((o.Validate(), o)),
@@ -293,6 +301,7 @@ std::optional<OdometryFrame> VisualInertialOdometry::Impl::OnFrame(const CameraF
         step.status != SmootherStatus::kNotInitialized) {
       keyframe_state = smoother.LatestState();
       keyframe_done = true;
+      out.pose_covariance = smoother.latest_pose_covariance();
     } else {
       out.is_keyframe = false;
     }

@@ -50,6 +50,9 @@ struct OdometryFrame {
   bool is_keyframe = false;
   TrackingStatus tracking_status = TrackingStatus::kOk;
   std::optional<SmootherStatus> smoother_status;  // keyframes only
+  // Keyframes whose smoother step computed it (estimation.compute_latest_covariance): the
+  // pose's marginal covariance in its tangent space [dp world (m), dtheta body (rad)].
+  std::optional<Eigen::Matrix<double, 6, 6>> pose_covariance;
   int num_observations = 0;       // tracked features in this frame [-]
   int num_usable = 0;             // of them, with c = true [-]
   int num_landmarks_used = 0;     // landmarks in the smoother's solve (keyframes) [-]
@@ -114,6 +117,8 @@ struct OdometryResult {
   /// The per-frame states (for FormatEurocStates) and poses (FormatTum).
   std::vector<StampedState> States() const;
   Trajectory Poses() const;
+  /// The keyframes' pose covariances, where computed (for FormatPoseCovariances).
+  std::vector<StampedPoseCovariance> PoseCovariances() const;
 };
 
 /// What a keyframe hook sees at a keyframe, right before the smoother step: the camera frame,

@@ -64,6 +64,32 @@ TEST_CASE("Trajectory: malformed rows and unordered stamps are input errors", "[
   REQUIRE_THROWS_AS(ParseEurocStates("1,2,3\n", "gt.csv"), InputError);
 }
 
+TEST_CASE("Trajectory: pose covariances round-trip exactly and bad matrices are input errors",
+          "[trajectory]") {
+  std::vector<StampedPoseCovariance> covariances;
+  RandomStream stream(4, "test/pose_covariance");
+  for (int i = 0; i < 5; ++i) {
+    RandomSequence r = stream.At(i);
+    Eigen::Matrix<double, 6, 6> a;
+    for (int k = 0; k < 36; ++k) a(k / 6, k % 6) = r.Normal();
+    covariances.push_back({1000LL * (i + 1), a * a.transpose() * 1e-3});
+  }
+  const auto back = ParsePoseCovariances(FormatPoseCovariances(covariances), "c.csv");
+  REQUIRE(back.size() == covariances.size());
+  for (std::size_t i = 0; i < back.size(); ++i) {
+    REQUIRE(back[i].t_ns == covariances[i].t_ns);
+    REQUIRE(back[i].covariance == covariances[i].covariance);
+  }
+  StampedPoseCovariance bad = covariances[0];
+  bad.covariance(0, 1) += 1.0;
+  const std::string asymmetric = FormatPoseCovariances({bad});
+  REQUIRE_THROWS_WITH(ParsePoseCovariances(asymmetric, "c.csv"), Contains("not symmetric"));
+  REQUIRE_THROWS_WITH(ParsePoseCovariances("5,1,2\n", "c.csv"), Contains("expected 37 fields"));
+  std::string nan_row = "5";
+  for (int k = 0; k < 36; ++k) nan_row += k == 7 ? ",nan" : ",0";
+  REQUIRE_THROWS_AS(ParsePoseCovariances(nan_row + "\n", "c.csv"), InputError);
+}
+
 TEST_CASE("PoseAt: interpolates between samples and refuses to extrapolate", "[trajectory]") {
   Trajectory t = {{0, Rigid3d()}, {100, Rigid3d(ExpSO3({0, 0, 1.0}), {10, 0, 0})}};
   const auto mid = PoseAt(t, 50);
