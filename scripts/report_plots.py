@@ -99,27 +99,34 @@ def plot_trajectories(metrics, out):
 
 
 def plot_errors(metrics, out_distance, out_cdf):
+    """One panel per run kind (odometry errors are metres, localization errors centimetres),
+    colour by side (without / with selection), line style by drive."""
     runs = ok_runs(metrics)
     if not runs:
         raise RuntimeError("no finished runs")
-    fig_d, ax_d = plt.subplots(figsize=(8, 4.5))
-    fig_c, ax_c = plt.subplots(figsize=(6, 4.5))
-    for r in runs:
-        dist, err = position_errors(r["run_dir"], r["drive_dir"])
-        color, name = SIDE_STYLE.get(r["side"], ("tab:green", r["side"]))
-        ls = "-" if r["kind"] == "odometry" else "--"
-        label = f"{r['drive']} {r['kind']} {name}"
-        ax_d.plot(dist, err, ls, color=color, lw=1, label=label, alpha=0.8)
-        e = np.sort(err)
-        ax_c.plot(e, np.arange(1, len(e) + 1) / len(e), ls, color=color, lw=1, label=label, alpha=0.8)
-    ax_d.set_xlabel("distance travelled [m]")
-    ax_d.set_ylabel("position error [m]")
-    ax_d.legend(fontsize=7)
-    ax_d.grid(alpha=0.3)
-    ax_c.set_xlabel("position error [m]")
-    ax_c.set_ylabel("fraction of poses")
-    ax_c.legend(fontsize=7)
-    ax_c.grid(alpha=0.3)
+    kinds = sorted({r["kind"] for r in runs})
+    drives = sorted({r["drive"] for r in runs})
+    styles = ["-", ":", "-.", "--"]
+    fig_d, axes_d = plt.subplots(1, len(kinds), figsize=(6.5 * len(kinds), 4.5), squeeze=False)
+    fig_c, axes_c = plt.subplots(1, len(kinds), figsize=(5.5 * len(kinds), 4.5), squeeze=False)
+    for ax_d, ax_c, kind in zip(axes_d[0], axes_c[0], kinds):
+        for r in (r for r in runs if r["kind"] == kind):
+            dist, err = position_errors(r["run_dir"], r["drive_dir"])
+            color, name = SIDE_STYLE.get(r["side"], ("tab:green", r["side"]))
+            ls = styles[drives.index(r["drive"]) % len(styles)]
+            label = f"{r['drive']} {name}"
+            ax_d.plot(dist, err, ls, color=color, lw=1.2, label=label, alpha=0.85)
+            e = np.sort(err)
+            ax_c.plot(e, np.arange(1, len(e) + 1) / len(e), ls, color=color, lw=1.2, label=label, alpha=0.85)
+        ax_d.set_title(kind)
+        ax_d.set_xlabel("distance travelled [m]")
+        ax_d.set_ylabel("position error [m]")
+        ax_c.set_title(kind)
+        ax_c.set_xlabel("position error [m]")
+        ax_c.set_ylabel("fraction of poses")
+        for ax in (ax_d, ax_c):
+            ax.legend(fontsize=7)
+            ax.grid(alpha=0.3)
     for fig, out in ((fig_d, out_distance), (fig_c, out_cdf)):
         fig.tight_layout()
         fig.savefig(out, dpi=90)

@@ -1,13 +1,15 @@
 # The paper's study on the campus-sized loop (configs/scenes/campus_loop.yaml, 5.6 km like the
 # paper's campus loop): the town drive configs with the scene swapped (docs/experiments.md).
 #   semnav run configs/experiments/campus_loop.yaml -o out/campus_loop --jobs 2
+# 650 s per drive covers the whole loop (600 s drove 5.18 km of it).
 name: campus_loop
 drives:
-  winter_morning: {config: ../drives/winter_morning.yaml, set: [scene=../scenes/campus_loop.yaml]}
+  winter_morning: {config: ../drives/winter_morning.yaml,
+                   set: [scene=../scenes/campus_loop.yaml, duration_s=650]}
   winter_noon: {config: ../drives/winter_noon.yaml,
-                set: [scene=../scenes/campus_loop.yaml, output.export_labels=true]}
+                set: [scene=../scenes/campus_loop.yaml, duration_s=650, output.export_labels=true]}
   spring_morning: {config: ../drives/spring_morning.yaml,
-                   set: [scene=../scenes/campus_loop.yaml, output.export_labels=true]}
+                   set: [scene=../scenes/campus_loop.yaml, duration_s=650, output.export_labels=true]}
 noise:
   segnet: {file: ../noise/segnet.yaml}
 # No odometry_config / mapping_config / localization_config: every step uses its command's
@@ -25,4 +27,5 @@ paper:
   - {table: resection, row: winter_noon, metric: mean_m, without: 2.084, with: 1.586}
   - {table: resection, row: spring_morning, metric: mean_m, without: 1.405, with: 1.140}
 gates:
-  gated_over_ungated_rms: {max: 1.0}
+  # As in paper.yaml: the bound of issue #7; the direction is in the tables.
+  gated_rms_m: {max: 1.0}

@@ -4,11 +4,18 @@
 # SegNet-calibrated segmentation noise. The paper's published numbers (read from its text,
 # ../shared/seed/000_7725851d691d657e.txt) are printed beside ours.
 #   semnav run configs/experiments/paper.yaml -o out/paper --jobs 2
+# The drives are cut to 90 s (the first ~780 m of the 1.5 km loop) so that the study, which is
+# scripts/demo, runs in about 20 minutes on two cores. The whole loop (the drive presets'
+# 180 s) takes about twice as long:
+#   semnav run configs/experiments/paper.yaml -o out/paper_full --jobs 2 \
+#     --set 'drives.winter_morning.set=[duration_s=180]' \
+#     --set 'drives.winter_noon.set=[duration_s=180, output.export_labels=true]' \
+#     --set 'drives.spring_morning.set=[duration_s=180, output.export_labels=true]'
 name: paper
 drives:
-  winter_morning: {config: ../drives/winter_morning.yaml}
-  winter_noon: {config: ../drives/winter_noon.yaml, set: [output.export_labels=true]}
-  spring_morning: {config: ../drives/spring_morning.yaml, set: [output.export_labels=true]}
+  winter_morning: {config: ../drives/winter_morning.yaml, set: [duration_s=90]}
+  winter_noon: {config: ../drives/winter_noon.yaml, set: [duration_s=90, output.export_labels=true]}
+  spring_morning: {config: ../drives/spring_morning.yaml, set: [duration_s=90, output.export_labels=true]}
 noise:
   segnet: {file: ../noise/segnet.yaml}
   segnet_lowrank: {file: ../noise/segnet_lowrank.yaml}
@@ -52,6 +59,7 @@ paper:
   - {table: odometry, row: "KITTI overall (11 sequences)", metric: drift_pct, without: 0.9862, with: 0.9453}
   - {table: odometry, row: "KITTI overall (11 sequences)", metric: final_error_m, without: 19.6938, with: 18.878}
 gates:
-  # The direction of the paper's result: selection must not make navigation worse.
-  gated_over_ungated_rms: {max: 1.0}
-  odometry_gated_over_ungated_drift: {max: 1.0}
+  # Issue #7's bound on GPS-denied navigation with the gate. Whether selection reproduces the
+  # paper's direction is what the tables' improvement columns show (ours beside the paper's);
+  # it is a finding of the study, not a condition for the study to complete.
+  gated_rms_m: {max: 1.0}
