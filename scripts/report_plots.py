@@ -20,6 +20,7 @@ the min-max band, and each run as a dot).
 
 import json
 import os
+import sqlite3
 import sys
 import traceback
 
@@ -131,6 +132,43 @@ def plot_errors(metrics, out_distance, out_cdf):
         fig.tight_layout()
         fig.savefig(out, dpi=90)
         plt.close(fig)
+
+
+def plot_landmark_maps(metrics, out):
+    """Top-down landmark maps of the experiment's map steps (SQLite `landmarks` table, ENU x/y),
+    coloured by semantic class in the CamVid palette, over the mapping drive's true path."""
+    maps = [st for st in metrics.get("steps", [])
+            if st.get("kind") == "map" and os.path.exists(os.path.join(st["dir"], "map.sqlite"))]
+    if not maps:
+        raise RuntimeError("no finished map step")
+    fig, axes = plt.subplots(1, len(maps), figsize=(6.5 * len(maps), 6), squeeze=False)
+    for ax, st in zip(axes[0], maps):
+        db = sqlite3.connect(f"file:{os.path.join(st['dir'], 'map.sqlite')}?mode=ro", uri=True)
+        try:
+            rows = db.execute("SELECT x, y, semantic_class FROM landmarks").fetchall()
+            source = db.execute("SELECT value FROM metadata WHERE key = 'source_drive'").fetchone()
+        finally:
+            db.close()
+        if source:
+            truth_csv = os.path.join(source[0], "mav0", "state_groundtruth_estimate0", "data.csv")
+            if os.path.exists(truth_csv):
+                _, truth = read_euroc(truth_csv)
+                ax.plot(truth[:, 0], truth[:, 1], "k-", lw=1, label="mapping drive (truth)")
+        for c, name in enumerate(CLASSES):
+            pts = np.array([(x, y) for x, y, cls in rows if cls == name], dtype=float)
+            if len(pts) == 0:
+                continue
+            ax.scatter(pts[:, 0], pts[:, 1], s=1.5, color=PALETTE[c] / 255.0, edgecolors="none",
+                       label=f"{name} ({len(pts)})")
+        ax.set_facecolor("#c4c4c4")  # mid grey: white RoadMarking and grey Sky both show
+        ax.set_title(f"{st['label']}: {len(rows)} landmarks")
+        ax.set_xlabel("x east [m]")
+        ax.set_ylabel("y north [m]")
+        ax.axis("equal")
+        ax.legend(fontsize=7, markerscale=6, loc="best")
+    fig.tight_layout()
+    fig.savefig(out, dpi=90)
+    plt.close(fig)
 
 
 def plot_gate_confusion(metrics, out):
@@ -282,6 +320,8 @@ def main(argv):
         make("errors", "Position error", plot_errors,
              ("error_over_distance.png", "Position error over distance travelled"),
              ("error_cdf.png", "Position error CDF"))
+        make("landmark_maps", "Landmark maps", plot_landmark_maps,
+             ("landmark_maps.png", "Map landmarks by semantic class (without and with selection)"))
         make("gate_confusion", "Gate decisions per true class", plot_gate_confusion,
              ("gate_confusion.png", "Gate decisions per true class (runs with selection)"))
     if metrics.get("sweep"):
