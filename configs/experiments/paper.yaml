@@ -5,8 +5,8 @@
 # ../shared/seed/000_7725851d691d657e.txt) are printed beside ours.
 #   semnav run configs/experiments/paper.yaml -o out/paper --jobs 2
 # The drives are cut to 90 s (the first ~780 m of the 1.5 km loop) so that the study, which is
-# scripts/demo, runs in about 20 minutes on two cores (19 min measured, 33 CPU-minutes). The whole loop (the drive presets'
-# 180 s) takes about twice as long:
+# scripts/demo, runs in about 20 minutes on two cores (19 min measured, 33 CPU-minutes). The
+# whole loop (the drive presets' 180 s) takes about twice as long:
 #   semnav run configs/experiments/paper.yaml -o out/paper_full --jobs 2 \
 #     --set 'drives.winter_morning.set=[duration_s=180]' \
 #     --set 'drives.winter_noon.set=[duration_s=180, output.export_labels=true]' \
