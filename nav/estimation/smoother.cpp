@@ -637,10 +637,10 @@ void SlidingWindowSmoother::MarginalizeOldest() {
         projected_information(2, 2 * m - 2, H_rest, b_rest);
         for (int u = 0; u < m; ++u) {
           informed[observers[u]] = true;
-          b_sum.segment(6 * observers[u], 6) += b_all.segment(6 * u, 6) - b_rest.segment(6 * u, 6);
+          b_sum.segment<6>(6 * observers[u]) += b_all.segment<6>(6 * u) - b_rest.segment<6>(6 * u);
           for (int w = 0; w < m; ++w) {
-            H_sum.block(6 * observers[u], 6 * observers[w], 6, 6) +=
-                H_all.block(6 * u, 6 * w, 6, 6) - H_rest.block(6 * u, 6 * w, 6, 6);
+            H_sum.block<6, 6>(6 * observers[u], 6 * observers[w]) +=
+                H_all.block<6, 6>(6 * u, 6 * w) - H_rest.block<6, 6>(6 * u, 6 * w);
           }
         }
       }
