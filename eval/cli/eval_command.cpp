@@ -160,13 +160,12 @@ nlohmann::json GateMetrics(const std::filesystem::path& run, const sim::Drive& d
 // e^T P^-1 e with e = [p - p_true (world), Log(R_true^T R) (body)], the tangent of
 // nav/estimation/manifolds.h; a consistent estimator averages the dimension (3 position,
 // 3 rotation, 6 pose). null when the run has no covariances.
-nlohmann::json NeesMetrics(const std::filesystem::path& run, const Trajectory& truth) {
+nlohmann::json NeesMetrics(const std::filesystem::path& run, const Trajectory& estimate,
+                           const Trajectory& truth) {
   const std::filesystem::path path = run / "pose_covariance.csv";
   if (!std::filesystem::exists(path)) return nullptr;
   const std::vector<StampedPoseCovariance> covariances =
       ParsePoseCovariances(ReadFileCapped(path, kMaxRunFileBytes), path.string());
-  const std::filesystem::path tum_path = run / "trajectory.tum";
-  const Trajectory estimate = ParseTum(ReadFileCapped(tum_path, kMaxRunFileBytes), tum_path.string());
   std::map<std::int64_t, Rigid3d> estimate_at;
   for (const StampedPose& p : estimate) estimate_at.emplace(p.t_ns, p.world_from_body);
   std::vector<double> position, rotation, pose;
@@ -185,17 +184,13 @@ nlohmann::json NeesMetrics(const std::filesystem::path& run, const Trajectory& t
     rotation.push_back(e.tail<3>().dot(r.solve(e.tail<3>())));
     pose.push_back(e.dot(full.solve(e)));
   }
-  const auto mean = [](const std::vector<double>& v) {
-    double sum = 0.0;
-    for (double x : v) sum += x;
-    return v.empty() ? nlohmann::json(nullptr) : nlohmann::json(sum / static_cast<double>(v.size()));
-  };
+  if (pose.empty()) return {{"keyframes", 0}};
+  const eval::ErrorStats p = eval::ComputeStats(position);
   return {{"keyframes", pose.size()},
-          {"position_mean", mean(position)},
-          {"rotation_mean", mean(rotation)},
-          {"pose_mean", mean(pose)},
-          {"position_median", position.empty() ? nlohmann::json(nullptr)
-                                               : nlohmann::json(eval::Percentile(position, 50.0))}};
+          {"position_mean", p.mean},
+          {"position_median", p.median},
+          {"rotation_mean", eval::ComputeStats(rotation).mean},
+          {"pose_mean", eval::ComputeStats(pose).mean}};
 }
 
 void RunEval(const EvalArgs& args, const Context& context) {
@@ -254,7 +249,7 @@ void RunEval(const EvalArgs& args, const Context& context) {
   out["drift_segments"] = drift.segments;
   out["final_error_m"] = final_error >= 0 ? nlohmann::json(final_error) : nlohmann::json(nullptr);
   out["gate"] = GateMetrics(run, drive);
-  out["nees"] = NeesMetrics(run, truth);
+  out["nees"] = NeesMetrics(run, estimate, truth);
   WriteFileAtomic(run / "metrics.json", out.dump(2) + "\n");
 
   if (args.json) {
