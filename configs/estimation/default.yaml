@@ -31,3 +31,9 @@ initial_prior:
   velocity_sigma_m_s: 0.1
   gyro_bias_sigma_rad_s: 0.01
   accel_bias_sigma_m_s2: 0.1
+wheel_speed:                 # wheel odometer (off: the paper's IMU + camera)
+  enabled: false
+  forward_sigma_m_s: 0.05      # odometer noise and its uncalibrated scale factor [m/s]
+  lateral_sigma_m_s: 0.05      # non-holonomic: no sideways body velocity [m/s]
+  vertical_sigma_m_s: 0.1      # nor vertical, up to suspension motion [m/s]
+  max_time_offset_s: 0.05      # an older sample is a dropout [s]

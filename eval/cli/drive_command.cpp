@@ -93,6 +93,7 @@ void RunDrive(const DriveArgs& args, Context& context) {
     j["frames_kept"] = result.frames_kept;
     j["imu_samples"] = result.imu_samples;
     j["gps_fixes"] = result.gps_fixes;
+    j["wheel_samples"] = result.wheel_samples;
     j["trajectory_length_m"] = result.trajectory_length_m;
     j["seconds"] = seconds;
     j["frames_per_s"] = fps;
@@ -102,7 +103,8 @@ void RunDrive(const DriveArgs& args, Context& context) {
   } else if (!context.global.quiet) {
     std::cout << "wrote " << args.output << ": " << result.frames << " frames (" << result.frames_rendered
               << " rendered, " << result.frames_kept << " kept), " << result.imu_samples
-              << " IMU samples, " << result.gps_fixes << " GPS fixes, "
+              << " IMU samples, " << result.gps_fixes << " GPS fixes, " << result.wheel_samples
+              << " wheel samples, "
               << static_cast<int>(result.trajectory_length_m) << " m driven, " << seconds << " s ("
               << fps << " frames/s incl. setup, encoding and writing; " << cpu_ms_per_frame
               << " ms CPU per frame)\n";

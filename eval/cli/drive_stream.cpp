@@ -113,19 +113,17 @@ double StreamDrive(const sim::Drive& drive, const std::optional<sim::Segmentatio
                       : drive.frames.size();
   double io_ms = 0.0;
   Progress progress("frames", static_cast<std::int64_t>(num_frames), quiet);
-  std::size_t k_imu = 0;
+  ImuWheelMerger samples(drive.imu, drive.wheel);
+  const auto add_sample = [&](const auto& sample) { add(sample); };
   for (std::size_t i = 0; i < num_frames; ++i) {
-    const std::int64_t t = drive.frames[i].t_ns;
-    while (k_imu < drive.imu.size() && drive.imu[k_imu].t_ns <= t) add(drive.imu[k_imu++]);
+    samples.Until(drive.frames[i].t_ns, add_sample);
     const auto io_start = std::chrono::steady_clock::now();
     CameraFrame frame = ReadNavFrame(drive, i, noise);
     io_ms += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - io_start).count();
     add(std::move(frame));
     progress.Update(static_cast<std::int64_t>(i + 1));
   }
-  if (num_frames == drive.frames.size()) {
-    while (k_imu < drive.imu.size()) add(drive.imu[k_imu++]);
-  }
+  if (num_frames == drive.frames.size()) samples.Rest(add_sample);
   progress.Finish();
   return io_ms;
 }

@@ -58,10 +58,11 @@ std::optional<GeoOrigin> SceneGeoReference(const sim::Drive& drive);
 CameraFrame ReadNavFrame(const sim::Drive& drive, std::size_t i,
                          const std::optional<sim::SegmentationNoise>& noise);
 
-/// Hands the drive's IMU samples and camera frames to `add` merged by time (at equal stamps
-/// IMU first, so a frame sees the inertial data up to its stamp). Frame labels are the
+/// Hands the drive's IMU samples, wheel-odometer samples and camera frames to `add` merged by
+/// time (at equal stamps IMU, then wheel, then the frame, so a frame sees the other sensors'
+/// data up to its stamp). GPS fixes are not streamed. Frame labels are the
 /// ground truth with `noise` applied (sim/segmentation; perfect labels without it). Only the
-/// first `max_frames` frames (and the IMU up to the last of them) when max_frames >= 0.
+/// first `max_frames` frames (and the IMU and wheel samples up to the last of them) when max_frames >= 0.
 /// Shows a progress bar unless `quiet`. Returns the wall time spent reading frames and
 /// applying label noise [ms].
 double StreamDrive(const sim::Drive& drive, const std::optional<sim::SegmentationNoise>& noise,

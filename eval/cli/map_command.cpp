@@ -133,6 +133,7 @@ void RunMap(const MapArgs& args, const Context& context) {
   input.reference_initial = nav_drive.reference;
   input.imu = drive.imu;
   input.gps = drive.gps;
+  input.wheel = drive.wheel;
   for (const sim::DriveFrame& f : drive.frames) input.frame_t_ns.push_back(f.t_ns);
   input.load_frame = [&](std::size_t i) { return ReadNavFrame(drive, i, noise); };
   Progress progress("frames", static_cast<std::int64_t>(drive.frames.size()), context.global.quiet);

@@ -98,6 +98,8 @@ nlohmann::json CountsJson(const OdometryCounters& c) {
       {"frames", c.frames}, {"keyframes", c.keyframes}, {"frames_dropped", c.frames_dropped},
       {"frame_gaps", c.frame_gaps}, {"imu_samples", c.imu_samples}, {"imu_dropped", c.imu_dropped},
       {"imu_gaps", c.imu_gaps}, {"gps_ignored", c.gps_ignored},
+      {"wheel_samples", c.wheel_samples}, {"wheel_dropped", c.wheel_dropped},
+      {"wheel_missing", c.wheel_missing},
       {"events_before_start", c.events_before_start}, {"tracking_lost", c.tracking_lost},
       {"smoother_ok", c.smoother_ok}, {"smoother_imu_only", c.smoother_imu_only},
       {"smoother_no_convergence", c.smoother_no_convergence},

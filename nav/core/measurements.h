@@ -3,8 +3,11 @@
 // Frames and units are in the field names (ARCHITECTURE.md s3).
 
 #include <algorithm>
+#include <cstddef>
 #include <cstdint>
+#include <limits>
 #include <optional>
+#include <utility>
 #include <variant>
 #include <vector>
 
@@ -41,6 +44,14 @@ struct GpsFix {
   GpsFixType fix_type = GpsFixType::kSingle;
 };
 
+/// One wheel-odometer reading (a car's CAN wheel-speed message): the signed forward speed of
+/// the body origin along body x [m/s], with the odometer's scale-factor error and noise.
+/// Drive file mav0/wheel0/data.csv: `#timestamp [ns],speed [m s^-1]`.
+struct WheelSpeedSample {
+  std::int64_t t_ns = 0;
+  double speed_m_s = 0.0;
+};
+
 /// One camera frame: 8-bit grayscale, plus (when a segmentation is available) the predicted
 /// label image with class indices 0..11 and 255 for void (SemanticClass).
 struct CameraFrame {
@@ -50,15 +61,16 @@ struct CameraFrame {
 };
 
 /// A time-ordered stream element fed to `nav`.
-using SensorEvent = std::variant<ImuSample, GpsFix, CameraFrame>;
+using SensorEvent = std::variant<ImuSample, GpsFix, WheelSpeedSample, CameraFrame>;
 
 /// Timestamp of any event [ns].
 inline std::int64_t TimeOf(const SensorEvent& event) {
   return std::visit([](const auto& e) { return e.t_ns; }, event);
 }
 
-/// Sorts events by time; at equal stamps IMU comes first, then GPS, then camera, so a frame
-/// sees the inertial data up to and including its own timestamp. Stable otherwise.
+/// Sorts events by time; at equal stamps IMU comes first, then GPS, then wheel speed, then
+/// camera, so a frame sees the other sensors' data up to and including its own timestamp.
+/// Stable otherwise.
 inline void SortEvents(std::vector<SensorEvent>& events) {
   std::stable_sort(events.begin(), events.end(), [](const SensorEvent& a, const SensorEvent& b) {
     const std::int64_t ta = TimeOf(a), tb = TimeOf(b);
@@ -66,5 +78,40 @@ inline void SortEvents(std::vector<SensorEvent>& events) {
     return a.index() < b.index();
   });
 }
+
+/// Streams two time-ordered sample lists (IMU and wheel odometer, each with increasing stamps)
+/// in merged time order, IMU first at equal stamps (as SortEvents), for consumers that feed
+/// them between camera frames. Keeps references: the lists must outlive it.
+class ImuWheelMerger {
+ public:
+  ImuWheelMerger(const std::vector<ImuSample>& imu, const std::vector<WheelSpeedSample>& wheel)
+      : imu_(imu), wheel_(wheel) {}
+
+  /// Calls add(sample) for every not yet streamed sample with stamp <= t_ns, in time order.
+  template <typename Add>
+  void Until(std::int64_t t_ns, Add&& add) {
+    while (true) {
+      const bool imu = next_imu_ < imu_.size() && imu_[next_imu_].t_ns <= t_ns;
+      const bool wheel = next_wheel_ < wheel_.size() && wheel_[next_wheel_].t_ns <= t_ns;
+      if (imu && (!wheel || imu_[next_imu_].t_ns <= wheel_[next_wheel_].t_ns)) {
+        add(imu_[next_imu_++]);
+      } else if (wheel) {
+        add(wheel_[next_wheel_++]);
+      } else {
+        return;
+      }
+    }
+  }
+  /// Everything left.
+  template <typename Add>
+  void Rest(Add&& add) {
+    Until(std::numeric_limits<std::int64_t>::max(), std::forward<Add>(add));
+  }
+
+ private:
+  const std::vector<ImuSample>& imu_;
+  const std::vector<WheelSpeedSample>& wheel_;
+  std::size_t next_imu_ = 0, next_wheel_ = 0;
+};
 
 }  // namespace semnav

@@ -20,6 +20,7 @@
 #include "nav/estimation/marginalization.h"
 #include "nav/estimation/reprojection_factor.h"
 #include "nav/estimation/triangulation.h"
+#include "nav/estimation/wheel_speed_factor.h"
 
 namespace semnav {
 
@@ -29,6 +30,7 @@ struct SlidingWindowSmoother::Keyframe {
   Eigen::Vector3d v, bg, ba;
   std::map<LandmarkId, Eigen::Vector2d> observations;  // undistorted normalized xy
   std::vector<GpsPositionMeasurement> gps;
+  std::optional<double> wheel_speed_m_s;  // odometer forward speed at t_ns [m/s]
   // Map-landmark observations: undistorted normalized xy, map position, and the whitening
   // W fixed at the keyframe's IMU prediction (map_landmark_factor.h).
   struct MapObservation {
@@ -330,6 +332,11 @@ void SlidingWindowSmoother::Solve(SmootherStepSummary& summary) {
       problem.AddResidualBlock(costs.back().get(), nullptr, kf->pose.data());
       ++summary.num_gps_used;
     }
+    if (kf->wheel_speed_m_s) {
+      costs.emplace_back(WheelSpeedFactor::Create(*kf->wheel_speed_m_s, options_.wheel_speed.Sigmas()));
+      problem.AddResidualBlock(costs.back().get(), nullptr, kf->pose.data(), kf->v.data());
+      ++summary.num_wheel_used;
+    }
   }
   // Map landmarks: absolute corrections on the pose alone.
   int newest_observations_used = 0;
@@ -569,6 +576,12 @@ void SlidingWindowSmoother::MarginalizeOldest() {
       factors.push_back(
           LinearizeCostFunction(*cost, nullptr, {k0.pose.data()}, {&pose_manifold_}, {0}));
     }
+    if (k0.wheel_speed_m_s) {
+      const std::unique_ptr<ceres::CostFunction> cost(
+          WheelSpeedFactor::Create(*k0.wheel_speed_m_s, options_.wheel_speed.Sigmas()));
+      factors.push_back(LinearizeCostFunction(*cost, nullptr, {k0.pose.data(), k0.v.data()},
+                                              {&pose_manifold_, nullptr}, {0, 1}));
+    }
     for (const Keyframe::MapObservation& m : k0.map_observations) {
       const std::unique_ptr<ceres::CostFunction> cost(
           MapLandmarkFactor::Create(m.xy, m.p_in_world, m.sqrt_information, rig_.body_from_cam,
@@ -757,6 +770,13 @@ SmootherStepSummary SlidingWindowSmoother::AddKeyframe(const KeyframeInput& inpu
       kf->gps.push_back(g);
     } else {
       ++summary.num_gps_dropped;
+    }
+  }
+  if (input.wheel_speed_m_s) {
+    if (options_.wheel_speed.enabled && std::isfinite(*input.wheel_speed_m_s)) {
+      kf->wheel_speed_m_s = input.wheel_speed_m_s;
+    } else {
+      ++summary.num_wheel_dropped;
     }
   }
   keyframes_.push_back(std::move(kf));

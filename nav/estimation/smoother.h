@@ -2,17 +2,17 @@
 // Sliding-window visual-inertial smoother over keyframe states (pose, velocity, gyro and
 // accel biases) with Ceres: preintegrated IMU factors between consecutive keyframes,
 // reprojection factors of world-frame 3D landmarks (robust loss), optional GPS antenna
-// position factors, observations of pre-mapped landmarks on the pose only (GPS-denied
-// navigation, map_landmark_factor.h: robust loss, chi-square outlier removal), and a
-// linearized prior from marginalizing the oldest keyframe: its prior, IMU, GPS and
-// map-landmark factors and the information its observations add to landmarks that stay in
-// the window (docs/preintegration.md s7). This is the estimation back end of the paper's factor graph
+// position factors and wheel-odometer velocity factors (wheel_speed_factor.h), observations
+// of pre-mapped landmarks on the pose only (GPS-denied navigation, map_landmark_factor.h:
+// robust loss, chi-square outlier removal), and a linearized prior from marginalizing the
+// oldest keyframe: its prior, IMU, GPS, wheel and map-landmark factors and the information
+// its observations add to landmarks that stay in the window (docs/preintegration.md s7). This is the estimation back end of the paper's factor graph
 // (Murali, Chiu et al. ICRA 2017, s III-B): the semantic gate decides upstream which
 // landmarks' observations are passed in.
 //
 // Inputs are plain values: keyframe times, nav/core ImuSample, per-keyframe landmark pixel
 // observations with the PinholeRadtan camera and body_from_cam extrinsics, GPS antenna
-// positions in world ENU. It never throws on data faults: IMU gaps are propagated across and
+// positions in world ENU, wheel-odometer speeds. It never throws on data faults: IMU gaps are propagated across and
 // flagged, duplicated or backwards IMU stamps are dropped and counted, keyframes without
 // usable landmarks are IMU-only steps; all are reported in SmootherStepSummary.
 
@@ -88,6 +88,9 @@ struct KeyframeInput {
   std::vector<GpsPositionMeasurement> gps;
   std::vector<MapLandmarkObservation> map_observations;
   double map_outlier_chi2 = 13.82;  // [-], > 0
+  // The wheel odometer's forward speed at t_ns [m/s] (wheel_speed_factor.h WheelSpeedAt);
+  // used when options.wheel_speed.enabled, dropped and counted when not finite.
+  std::optional<double> wheel_speed_m_s;
 };
 
 enum class SmootherStatus {
@@ -127,6 +130,8 @@ struct SmootherStepSummary {
   int num_map_observations_dropped = 0;   // could not be undistorted, bad values [-]
   int num_map_observations_rejected = 0;  // removed by the chi-square check after the solve
   int num_map_observations_marginalized = 0;  // folded into the prior with the oldest keyframe
+  int num_wheel_used = 0;     // wheel-speed factors in this step's optimization (whole window)
+  int num_wheel_dropped = 0;  // of the new keyframe's input: not finite, or wheel speed disabled
   bool marginalized = false;  // the oldest keyframe left the window in this step
 };
 

@@ -39,6 +39,30 @@ struct InitialPriorOptions {
   }
 };
 
+/// The wheel-odometer velocity factor at each keyframe (wheel_speed_factor.h): forward speed
+/// and the non-holonomic constraint. Off by default: the paper's system is IMU + camera.
+struct WheelSpeedOptions {
+  bool enabled = false;
+  // Forward: odometer noise plus its uncalibrated scale factor at driving speed [m/s].
+  double forward_sigma_m_s = 0.05;
+  // Sideways and vertical body-origin velocity a car does not have, up to suspension motion
+  // and tyre slip [m/s].
+  double lateral_sigma_m_s = 0.05;
+  double vertical_sigma_m_s = 0.1;
+  // Samples around the keyframe time farther than this are a dropout: no factor [s].
+  double max_time_offset_s = 0.05;
+
+  template <typename Io>
+  void Map(Io& io) {
+    io("enabled", enabled);
+    io("forward_sigma_m_s", forward_sigma_m_s, Bounds::Positive());
+    io("lateral_sigma_m_s", lateral_sigma_m_s, Bounds::Positive());
+    io("vertical_sigma_m_s", vertical_sigma_m_s, Bounds::Positive());
+    io("max_time_offset_s", max_time_offset_s, Bounds::Closed(0.0, 1.0));
+  }
+  Eigen::Vector3d Sigmas() const { return {forward_sigma_m_s, lateral_sigma_m_s, vertical_sigma_m_s}; }
+};
+
 struct SmootherOptions {
   int window_size = 10;              // keyframes kept in the optimization [-], >= 2
   int max_iterations = 10;           // Levenberg-Marquardt iterations per step [-]
@@ -62,6 +86,7 @@ struct SmootherOptions {
   double gps_max_time_offset_s = 0.005;  // GPS fix vs keyframe time [s]
   Eigen::Vector3d gps_lever_arm_in_body_m = Eigen::Vector3d::Zero();  // antenna [m], body
   InitialPriorOptions initial_prior;
+  WheelSpeedOptions wheel_speed;
   // Schur marginalization keeps the information that the marginalized keyframe's
   // observations add to each landmark seen elsewhere in the window (the landmark eliminated
   // by nullspace projection, docs/preintegration.md s7); false drops those observations.
@@ -90,6 +115,7 @@ struct SmootherOptions {
     io("gps_max_time_offset_s", gps_max_time_offset_s, Bounds::NonNegative());
     io("gps_lever_arm_in_body_m", gps_lever_arm_in_body_m);
     io("initial_prior", initial_prior);
+    io("wheel_speed", wheel_speed);
     io("marginalize_landmarks", marginalize_landmarks);
     io("compute_latest_covariance", compute_latest_covariance);
   }

@@ -346,15 +346,15 @@ MapBuildResult BuildLandmarkMap(const MapBuildInput& input, const MappingOptions
     m.cov_m2 = fix.cov;
     kf_input.gps.push_back(m);
   });
-  std::size_t k_imu = 0;
+  ImuWheelMerger samples(input.imu, input.wheel);
+  const auto add_sample = [&](const auto& sample) { vio.AddEvent(sample); };
   const std::size_t num_frames = input.frame_t_ns.size();
   for (std::size_t i = 0; i < num_frames; ++i) {
-    const std::int64_t t = input.frame_t_ns[i];
-    while (k_imu < input.imu.size() && input.imu[k_imu].t_ns <= t) vio.AddEvent(input.imu[k_imu++]);
+    samples.Until(input.frame_t_ns[i], add_sample);
     vio.AddEvent(input.load_frame(i));
     if (input.progress) input.progress(i + 1, num_frames);
   }
-  while (k_imu < input.imu.size()) vio.AddEvent(input.imu[k_imu++]);
+  samples.Rest(add_sample);
   const OdometryResult odometry = vio.Result();
   result.odometry = odometry.counters;
   result.odometry_status = std::string(Name(odometry.status));

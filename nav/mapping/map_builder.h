@@ -65,6 +65,7 @@ struct MapBuildInput {
   Eigen::Vector3d gps_lever_arm_in_body_m = Eigen::Vector3d::Zero();  // antenna [m], body
   std::vector<ImuSample> imu;      // increasing stamps
   std::vector<GpsFix> gps;         // increasing stamps; kNone = no fix
+  std::vector<WheelSpeedSample> wheel;  // increasing stamps; used with odometry.estimation.wheel_speed
   std::vector<std::int64_t> frame_t_ns;  // camera stamps, increasing
   // Loads camera frame i (image and predicted labels); called once per frame in order.
   std::function<CameraFrame(std::size_t)> load_frame;

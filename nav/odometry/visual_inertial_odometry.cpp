@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <ctime>
 #include <map>
@@ -11,6 +12,7 @@
 #include "nav/core/errors.h"
 #include "nav/core/time.h"
 #include "nav/estimation/imu_preintegration.h"
+#include "nav/estimation/wheel_speed_factor.h"
 #include "nav/semantic/gate_ledger.h"
 #include "nav/tracking/feature_tracker.h"
 
@@ -107,6 +109,7 @@ struct VisualInertialOdometry::Impl {
         smoother(o.estimation, r, g) {}
 
   std::optional<OdometryFrame> OnImu(const ImuSample& s);
+  void OnWheel(const WheelSpeedSample& s);
   std::optional<OdometryFrame> OnFrame(const CameraFrame& frame);
   void RecordObservations(const TrackingResult& tracking);
 
@@ -124,6 +127,7 @@ struct VisualInertialOdometry::Impl {
   std::vector<ImuSample> history;       // accepted samples from the one holding at the newest keyframe
   std::vector<ImuSample> pending;       // not yet handed to the smoother
   std::optional<ImuSample> held_before_start;
+  std::vector<WheelSpeedSample> wheel;  // increasing stamps, from the one holding at the newest keyframe
   std::optional<std::int64_t> last_imu_t_ns, last_frame_t_ns;
   bool any_visual = false;
 
@@ -163,6 +167,15 @@ std::optional<OdometryFrame> VisualInertialOdometry::Impl::OnImu(const ImuSample
   history.push_back(s);
   pending.push_back(s);
   return std::nullopt;
+}
+
+void VisualInertialOdometry::Impl::OnWheel(const WheelSpeedSample& s) {
+  if (!std::isfinite(s.speed_m_s) || (!wheel.empty() && s.t_ns <= wheel.back().t_ns)) {
+    ++counters.wheel_dropped;
+    return;
+  }
+  ++counters.wheel_samples;
+  wheel.push_back(s);
 }
 
 void VisualInertialOdometry::Impl::RecordObservations(const TrackingResult& tracking) {
@@ -287,6 +300,12 @@ std::optional<OdometryFrame> VisualInertialOdometry::Impl::OnFrame(const CameraF
     input.imu = std::move(pending);
     pending.clear();
     input.observations = observations();
+    const WheelSpeedOptions& wheel_options = options.estimation.wheel_speed;
+    if (wheel_options.enabled) {
+      input.wheel_speed_m_s =
+          WheelSpeedAt(wheel, frame.t_ns, NsFromSeconds(wheel_options.max_time_offset_s));
+      if (!input.wheel_speed_m_s) ++counters.wheel_missing;
+    }
     if (keyframe_hook) {
       const PreintegratedImu pim =
           IntegrateHold(history, keyframe_state.t_ns, frame.t_ns, options.estimation.imu,
@@ -313,6 +332,9 @@ std::optional<OdometryFrame> VisualInertialOdometry::Impl::OnFrame(const CameraF
     std::size_t keep = 0;
     while (keep + 1 < history.size() && history[keep + 1].t_ns <= keyframe_state.t_ns) ++keep;
     history.erase(history.begin(), history.begin() + static_cast<std::ptrdiff_t>(keep));
+    std::size_t keep_wheel = 0;
+    while (keep_wheel + 1 < wheel.size() && wheel[keep_wheel + 1].t_ns <= keyframe_state.t_ns) ++keep_wheel;
+    wheel.erase(wheel.begin(), wheel.begin() + static_cast<std::ptrdiff_t>(keep_wheel));
   } else {
     const PreintegratedImu pim =
         IntegrateHold(history, keyframe_state.t_ns, frame.t_ns, options.estimation.imu,
@@ -344,6 +366,10 @@ void VisualInertialOdometry::SetKeyframeHook(KeyframeHook hook) {
 std::optional<OdometryFrame> VisualInertialOdometry::AddEvent(const SensorEvent& event) {
   if (const auto* imu = std::get_if<ImuSample>(&event)) return impl_->OnImu(*imu);
   if (const auto* frame = std::get_if<CameraFrame>(&event)) return impl_->OnFrame(*frame);
+  if (const auto* wheel = std::get_if<WheelSpeedSample>(&event)) {
+    impl_->OnWheel(*wheel);
+    return std::nullopt;
+  }
   ++impl_->counters.gps_ignored;
   return std::nullopt;
 }

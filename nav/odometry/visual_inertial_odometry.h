@@ -94,6 +94,9 @@ struct OdometryCounters {
   int imu_dropped = 0;             // duplicated, backwards or non-finite IMU samples
   int imu_gaps = 0;                // IMU intervals above estimation.max_imu_gap_s
   int gps_ignored = 0;             // GPS fixes (unused by odometry)
+  int wheel_samples = 0;           // accepted wheel-odometer samples
+  int wheel_dropped = 0;           // duplicated, backwards or non-finite wheel samples
+  int wheel_missing = 0;           // keyframes without a recent wheel sample (wheel speed on)
   int events_before_start = 0;     // events before the initial time (skipped)
   int tracking_lost = 0;           // frames with tracking status track_lost
   int smoother_ok = 0, smoother_imu_only = 0, smoother_no_convergence = 0,

@@ -20,6 +20,7 @@
 #include "sim/scene/loader.h"
 #include "sim/segmentation/segmentation_noise.h"
 #include "sim/sensors/euroc_format.h"
+#include "sim/sensors/wheel_odometer.h"
 #include "sim/trajectory/trajectory.h"
 
 namespace semnav::sim {
@@ -210,6 +211,18 @@ DriveResult GenerateDrive(const DriveSetup& setup, const fs::path& root, const D
     });
     write_once("mav0/gps0/sensor.yaml", [&] { return GpsSensorYaml(setup.gps_noise, o.gps); });
   }
+  if (o.wheel.enabled) {
+    const WheelOdometerSimulator wheel(trajectory, o.wheel);
+    const std::vector<WheelSpeedSample> samples = wheel.SamplesUntil(duration_ns);
+    result.wheel_samples = static_cast<std::int64_t>(samples.size());
+    result.wheel_scale_factor_error = wheel.scale_factor_error();
+    write_once("mav0/wheel0/data.csv", [&] {
+      std::string text = WheelCsvHeader() + "\n";
+      for (const WheelSpeedSample& w : samples) text += WheelCsvLine(w) + "\n";
+      return text;
+    });
+    write_once("mav0/wheel0/sensor.yaml", [&] { return WheelSensorYaml(o.wheel); });
+  }
   write_once("mav0/cam0/sensor.yaml", [&] {
     return FormatCameraSensorYaml({renderer.camera(), body_from_cam, o.camera.rate_hz});
   });
@@ -292,13 +305,20 @@ DriveResult GenerateDrive(const DriveSetup& setup, const fs::path& root, const D
   manifest["scene"] = {{"source", setup.scene_source}, {"sha256", setup.scene_sha256},
                        {"geo_reference", {{"lat_deg", geo.lat_deg}, {"lon_deg", geo.lon_deg}, {"h_m", geo.h_m}}}};
   manifest["seeds"] = {{"render", o.seed}, {"imu", o.imu.seed}, {"gps", o.gps.seed},
-                       {"segmentation", o.segmentation.seed}};
+                       {"wheel", o.wheel.seed}, {"segmentation", o.segmentation.seed}};
   manifest["segmentation"] = {{"preset", o.segmentation.preset},
                               {"label_error_rate", setup.segmentation.label_error_rate},
                               {"seed", o.segmentation.seed}};
   manifest["frames"] = result.frames;
   manifest["imu_samples"] = result.imu_samples;
   manifest["gps_fixes"] = result.gps_fixes;
+  manifest["wheel_samples"] = result.wheel_samples;
+  // The drawn odometer scale-factor error is hidden truth (not in wheel0/sensor.yaml): kept
+  // here for diagnostics only.
+  manifest["wheel"] = o.wheel.enabled
+                          ? nlohmann::json{{"enabled", true},
+                                           {"scale_factor_error", result.wheel_scale_factor_error}}
+                          : nlohmann::json{{"enabled", false}};
   manifest["duration_s"] = o.duration_s;
   manifest["trajectory_length_m"] = result.trajectory_length_m;
   manifest["embree"] = result.embree_config;

@@ -1,7 +1,8 @@
 #pragma once
 // Generating a drive folder (issue 5, ARCHITECTURE.md s5): the trajectory of the scene route,
-// the 100 Hz IMU, the GPS fixes, ground truth, and per frame the rendered grayscale image,
-// ground-truth labels, depth, instance ids and (optionally) the noisy predicted labels.
+// the 100 Hz IMU, the GPS fixes, the wheel-speed samples, ground truth, and per frame the
+// rendered grayscale image, ground-truth labels, depth, instance ids and (optionally) the noisy
+// predicted labels.
 //
 // Order of work: the sensor streams and their sensor.yaml files first (cheap, computed from the
 // analytic trajectory), then the frames through a bounded TBB pipeline (render, serial and in
@@ -69,6 +70,8 @@ struct DriveResult {
   std::int64_t frames_kept = 0;      // verified from an earlier run (resume)
   std::int64_t imu_samples = 0;
   std::int64_t gps_fixes = 0;
+  std::int64_t wheel_samples = 0;         // 0 when wheel.enabled is false
+  double wheel_scale_factor_error = 0.0;  // the drawn odometer scale error [-] (hidden truth)
   double trajectory_length_m = 0.0;  // distance driven over the drive [m]
   std::string embree_config;
 };

@@ -34,6 +34,7 @@ void DriveOptions::Validate() const {
   trajectory.Validate();
   imu.Validate();
   gps.Validate();
+  wheel.Validate();
   const double ratio = imu.rate_hz / camera.rate_hz;
   if (std::abs(ratio - std::round(ratio)) > 1e-9 || ratio < 1.0) {
     throw InputError("camera.rate_hz: " + std::to_string(camera.rate_hz) +

@@ -12,6 +12,7 @@
 //   spp, light, exposure, sensor_noise, variants    the renderer's (render_options.h)
 //   trajectory: {...}                sim/trajectory
 //   imu: {profile, rate_hz, seed}    gps: {profile, rate_hz, outages, lever_arm_m, seed}
+//   wheel: {enabled, rate_hz, noise_sigma_m_s, scale_factor_sigma, resolution_m_s, seed}
 //   segmentation: {preset, label_error_rate, seed}   the drive's predicted-label model
 //   output: {depth, instances, export_labels}
 //
@@ -29,6 +30,7 @@
 #include "sim/render/render_options.h"
 #include "sim/sensors/gps.h"
 #include "sim/sensors/imu.h"
+#include "sim/sensors/wheel_odometer.h"
 #include "sim/trajectory/trajectory.h"
 
 namespace semnav::sim {
@@ -115,6 +117,7 @@ struct DriveOptions {
   TrajectoryOptions trajectory;
   ImuOptions imu;
   GpsOptions gps;
+  WheelOdometerOptions wheel;
   DriveSegmentationOptions segmentation;
   DriveOutputOptions output;
 
@@ -135,6 +138,7 @@ struct DriveOptions {
     io("trajectory", trajectory);
     io("imu", imu);
     io("gps", gps);
+    io("wheel", wheel);
     io("segmentation", segmentation);
     io("output", output);
   }

@@ -14,6 +14,7 @@ namespace {
 
 constexpr std::size_t kMaxCsvBytes = std::size_t{1} << 30;
 constexpr std::size_t kMaxImageBytes = std::size_t{64} << 20;
+constexpr double kMaxWheelSpeedMS = 200.0;  // no road vehicle is faster [m/s]
 
 std::string Read(const std::filesystem::path& path, std::size_t cap) {
   return ReadFileCapped(path, cap);
@@ -110,6 +111,20 @@ std::vector<GpsFix> ParseGpsCsv(std::string_view text, std::string_view source) 
   return out;
 }
 
+std::vector<WheelSpeedSample> ParseWheelCsv(std::string_view text, std::string_view source) {
+  std::vector<WheelSpeedSample> out;
+  for (const CsvRow& row : ParseCsv(text, source)) {
+    row.ExpectSize(2);
+    WheelSpeedSample s;
+    s.t_ns = row.Int(0);
+    RequireIncreasing(row, out, s.t_ns);
+    s.speed_m_s = row.Double(1);
+    if (std::abs(s.speed_m_s) > kMaxWheelSpeedMS) row.Fail(1, "speed out of range");
+    out.push_back(s);
+  }
+  return out;
+}
+
 Drive ReadDrive(const std::filesystem::path& root, const DriveReadOptions& options) {
   Drive d;
   d.root = root;
@@ -155,6 +170,10 @@ Drive ReadDrive(const std::filesystem::path& root, const DriveReadOptions& optio
   d.imu = ParseEurocImu(Read(imu_csv, kMaxCsvBytes), imu_csv.string());
   const auto gps_csv = mav0 / "gps0" / "data.csv";
   if (std::filesystem::exists(gps_csv)) d.gps = ParseGpsCsv(Read(gps_csv, kMaxCsvBytes), gps_csv.string());
+  const auto wheel_csv = mav0 / "wheel0" / "data.csv";
+  if (std::filesystem::exists(wheel_csv)) {
+    d.wheel = ParseWheelCsv(Read(wheel_csv, kMaxCsvBytes), wheel_csv.string());
+  }
   const auto gt_csv = mav0 / "state_groundtruth_estimate0" / "data.csv";
   if (std::filesystem::exists(gt_csv)) {
     d.truth = ParseEurocStates(Read(gt_csv, kMaxCsvBytes), gt_csv.string());

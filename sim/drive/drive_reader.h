@@ -32,6 +32,7 @@ struct Drive {
   std::vector<DriveFrame> frames;
   std::vector<ImuSample> imu;
   std::vector<GpsFix> gps;           // empty without a gps0 folder
+  std::vector<WheelSpeedSample> wheel;  // empty without a wheel0 folder
   std::vector<StampedState> truth;   // empty without ground truth
 };
 
@@ -60,5 +61,7 @@ std::vector<ImuSample> ParseEurocImu(std::string_view text, std::string_view sou
 /// gps0/data.csv rows: t [ns], lat, lon [deg], h [m], 9 covariance values (ENU, row-major,
 /// m^2), fix type (GpsFixType value).
 std::vector<GpsFix> ParseGpsCsv(std::string_view text, std::string_view source);
+/// wheel0/data.csv rows: t [ns], forward speed [m/s] (finite, |speed| <= 200).
+std::vector<WheelSpeedSample> ParseWheelCsv(std::string_view text, std::string_view source);
 
 }  // namespace semnav::sim

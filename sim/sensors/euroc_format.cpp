@@ -84,4 +84,28 @@ std::string GpsCsvLine(const GpsFix& fix) {
   return line;
 }
 
+std::string WheelCsvHeader() { return "#timestamp [ns],speed [m s^-1]"; }
+
+std::string WheelCsvLine(const WheelSpeedSample& sample) {
+  std::string line = std::to_string(sample.t_ns);
+  Append(line, sample.speed_m_s);
+  return line;
+}
+
+std::string WheelSensorYaml(const WheelOdometerOptions& options) {
+  std::ostringstream os;
+  os << "# semnav simulated wheel odometer; model: sim/sensors/wheel_odometer.h\n"
+     << "sensor_type: wheel_odometer\n"
+     << "comment: \"semnav wheel speed: signed forward speed of the body origin along body x, "
+        "(1 + scale error) * truth + white noise, rounded to resolution_m_s\"\n"
+     << "rate_hz: " << FormatDouble(options.rate_hz) << "\n"
+     << "noise_sigma_m_s: " << FormatDouble(options.noise_sigma_m_s)
+     << "  # [m/s] white, per sample\n"
+     << "scale_factor_sigma: " << FormatDouble(options.scale_factor_sigma)
+     << "  # [-] std of the scale-factor error\n"
+     << "resolution_m_s: " << FormatDouble(options.resolution_m_s)
+     << "  # [m/s] quantisation step, 0: none\n";
+  return os.str();
+}
+
 }  // namespace semnav::sim

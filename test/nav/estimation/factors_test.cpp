@@ -12,6 +12,7 @@
 #include "nav/estimation/manifolds.h"
 #include "nav/estimation/prior_factor.h"
 #include "nav/estimation/reprojection_factor.h"
+#include "nav/estimation/wheel_speed_factor.h"
 #include "test/nav/estimation/factor_test_util.h"
 #include "test/support/matchers.h"
 
@@ -153,6 +154,40 @@ TEST_CASE("GpsPositionFactor: lever arm and covariance enter as documented", "[f
     CHECK(std::abs(res.squaredNorm() - error.dot(cov.inverse() * error)) < 1e-9);
     CHECK(test::WorstBlockError<3>(*cost, x, manifolds) < kJacobianTol);
   }
+}
+
+TEST_CASE("WheelSpeedFactor: body-frame velocity against (speed, 0, 0), whitened per axis",
+          "[factors]") {
+  RandomStream stream(5, "test/factors/wheel");
+  const PoseManifold pose_manifold;
+  const std::vector<const ceres::Manifold*> manifolds = {&pose_manifold, nullptr};
+  const Eigen::Vector3d sigmas(0.05, 0.1, 0.2);
+  for (int i = 0; i < 50; ++i) {
+    RandomSequence r = stream.At(i);
+    const Rigid3d world_from_body = test::RandomPose(r);
+    const Eigen::Vector3d v_body(r.Uniform(-15, 15), r.Uniform(-1, 1), r.Uniform(-1, 1));
+    const Eigen::Vector3d v_world = world_from_body.rotation * v_body;
+    const double speed = r.Uniform(-15, 15);
+    const std::unique_ptr<ceres::CostFunction> cost(WheelSpeedFactor::Create(speed, sigmas));
+    Eigen::Matrix<double, 7, 1> pose = PoseBlockFromRigid(world_from_body);
+    const Params x = {pose, v_world};
+    const Eigen::VectorXd res = test::EvaluateResidual(*cost, x);
+    CHECK(std::abs(res(0) - (v_body.x() - speed) / sigmas.x()) < 1e-9);
+    CHECK(std::abs(res(1) - v_body.y() / sigmas.y()) < 1e-9);
+    CHECK(std::abs(res(2) - v_body.z() / sigmas.z()) < 1e-9);
+    CHECK(test::WorstBlockError<3>(*cost, x, manifolds) < kJacobianTol);
+  }
+}
+
+TEST_CASE("WheelSpeedAt: the newest sample at or before t, within the offset", "[factors]") {
+  const std::vector<WheelSpeedSample> s = {{100, 1.0}, {120, 2.0}, {140, 3.0}};
+  CHECK_FALSE(WheelSpeedAt(s, 99, 50));
+  CHECK(WheelSpeedAt(s, 100, 50) == 1.0);
+  CHECK(WheelSpeedAt(s, 119, 50) == 1.0);
+  CHECK(WheelSpeedAt(s, 120, 0) == 2.0);
+  CHECK(WheelSpeedAt(s, 190, 50) == 3.0);
+  CHECK_FALSE(WheelSpeedAt(s, 191, 50));
+  CHECK_FALSE(WheelSpeedAt({}, 100, 50));
 }
 
 TEST_CASE("LinearizedPrior: residual r0 at the linearization point, Jacobians match away from it",

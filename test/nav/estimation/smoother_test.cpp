@@ -306,6 +306,50 @@ TEST_CASE("SlidingWindowSmoother: GPS position factors with lever arm bound the 
   CHECK(with_gps.ate_m < 0.2 * inertial.ate_m);
 }
 
+// A wheel odometer (forward speed, 0.02 m/s noise) with the non-holonomic constraint makes
+// IMU-only integration's velocity, and with it the scale of the path, observable. The
+// synthetic drive's 0.21 m/s vertical velocity amplitude needs a vertical sigma above it.
+constexpr double kWheelSigmaMS = 0.02;
+// Velocity error of IMU + wheel at most this fraction of IMU-only's.
+constexpr double kWheelVelocityGainFraction = 0.2;
+// Position: without vision the heading is not observable, so the initial yaw error (0.005 rad
+// in PerturbedInitial) alone gives ~0.5 m over the ~100 m; the ATE must still halve.
+constexpr double kWheelAteGainFraction = 0.5;
+
+TEST_CASE("SlidingWindowSmoother: wheel speed and the non-holonomic constraint bound drift",
+          "[smoother][wheel]") {
+  Drive d = MakeDrive(10.0, 3, false);
+  const RandomStream wheel_stream(3, "test/smoother/wheel");
+  for (std::size_t k = 0; k < d.keyframes.size(); ++k) {
+    const NavState& truth = d.truth[k + 1];
+    const Eigen::Vector3d v_body = truth.world_from_body.rotation.conjugate() * truth.v_in_world_m_s;
+    d.keyframes[k].wheel_speed_m_s = v_body.x() + kWheelSigmaMS * wheel_stream.At(k).Normal();
+  }
+  d.keyframes[4].wheel_speed_m_s = std::nan("");  // a broken reading: dropped, counted
+  SmootherOptions options = BaseOptions(d);
+  options.wheel_speed.enabled = true;
+  options.wheel_speed.forward_sigma_m_s = kWheelSigmaMS;
+  options.wheel_speed.lateral_sigma_m_s = 0.05;
+  options.wheel_speed.vertical_sigma_m_s = 0.3;
+  const RunResult with_wheel = Run(d, options);
+  const RunResult disabled = Run(d, BaseOptions(d));  // the readings are ignored and counted
+  const auto velocity_error = [&](const RunResult& r) {
+    return (r.final_estimate.v_in_world_m_s - d.truth.back().v_in_world_m_s).norm();
+  };
+  std::printf("wheel 10 s: final/ATE [m], final velocity error [m/s]: imu-only %.3f/%.3f/%.3f, "
+              "imu+wheel %.3f/%.3f/%.3f\n",
+              disabled.final_error_m, disabled.ate_m, velocity_error(disabled),
+              with_wheel.final_error_m, with_wheel.ate_m, velocity_error(with_wheel));
+  CHECK(with_wheel.steps[4].num_wheel_dropped == 1);
+  CHECK(with_wheel.steps[3].num_wheel_dropped == 0);
+  // The solve runs before the oldest of window_size + 1 keyframes is marginalized.
+  CHECK(with_wheel.steps.back().num_wheel_used == options.window_size + 1);
+  CHECK(disabled.steps[3].num_wheel_dropped == 1);
+  CHECK(disabled.steps.back().num_wheel_used == 0);
+  CHECK(with_wheel.ate_m < kWheelAteGainFraction * disabled.ate_m);
+  CHECK(velocity_error(with_wheel) < kWheelVelocityGainFraction * velocity_error(disabled));
+}
+
 TEST_CASE("SlidingWindowSmoother: data faults are statuses and counters, never crashes",
           "[smoother][faults]") {
   Drive d = MakeDrive(4.0, 3, true);

@@ -287,6 +287,42 @@ TEST_CASE("VisualInertialOdometry: timestamp faults are dropped and counted", "[
   CHECK(MaxPositionError(r, d) < kMaxPositionErrorM);
 }
 
+TEST_CASE("VisualInertialOdometry: wheel-speed samples reach the smoother; faults are counted",
+          "[odometry][wheel]") {
+  const SyntheticDrive& d = StaticDrive();
+  // A 50 Hz odometer on the constant-speed circle, silent after 3 s (a dropout), with one
+  // duplicated and one non-finite sample.
+  std::vector<SensorEvent> events = d.events;
+  const std::int64_t period = PeriodNs(50.0);
+  int expected = 0;
+  for (std::int64_t t = 0; t <= NsFromSeconds(3.0); t += period) {
+    events.push_back(WheelSpeedSample{t, d.options.speed_m_s});
+    ++expected;
+  }
+  events.push_back(WheelSpeedSample{NsFromSeconds(1.0), d.options.speed_m_s});
+  events.push_back(WheelSpeedSample{NsFromSeconds(1.01), std::nan("")});
+  SortEvents(events);
+  OdometryOptions options = TestOptions(GatePolicy::kMode);
+  options.estimation.wheel_speed.enabled = true;
+  const OdometryResult r = RunOdometry(options, d.rig, d.gravity, d.truth.front(), events);
+  CHECK(r.counters.wheel_samples == expected);
+  CHECK(r.counters.wheel_dropped == 2);
+  // Keyframes more than max_time_offset_s after the last sample have no wheel factor.
+  int late_keyframes = 0;
+  for (const OdometryFrame& f : r.frames) {
+    late_keyframes += f.is_keyframe && f.state.t_ns > NsFromSeconds(3.0 + 0.05);
+  }
+  CHECK(late_keyframes > 0);
+  CHECK(r.counters.wheel_missing == late_keyframes);
+  CHECK(r.status == OdometryStatus::kOk);
+  CHECK(MaxPositionError(r, d) < kMaxPositionErrorM);
+  // Off (the default), the samples are still accepted but never looked up.
+  const OdometryResult off =
+      RunOdometry(TestOptions(GatePolicy::kMode), d.rig, d.gravity, d.truth.front(), events);
+  CHECK(off.counters.wheel_samples == expected);
+  CHECK(off.counters.wheel_missing == 0);
+}
+
 TEST_CASE("VisualInertialOdometry: events before the initial time are skipped", "[odometry]") {
   const SyntheticDrive& d = StaticDrive();
   const NavState start = d.truth[20];

@@ -2,12 +2,16 @@
 
 #include <catch2/catch.hpp>
 
+#include <algorithm>
+
 #include <oneapi/tbb/global_control.h>
+#include <yaml-cpp/yaml.h>
 
 #include "nav/core/errors.h"
 #include "nav/core/file_io.h"
 #include "sim/drive/drive_reader.h"
 #include "sim/sensors/imu.h"
+#include "sim/sensors/wheel_odometer.h"
 #include "test/support/process.h"
 #include "test/support/strapdown.h"
 
@@ -141,6 +145,77 @@ TEST_CASE("drive: integrating the ideal IMU of imu0/data.csv reproduces the trut
   std::filesystem::remove_all(dir);
 }
 
+TEST_CASE("drive: the wheel odometer writes mav0/wheel0 at its rate, or nothing when off",
+          "[drive][wheel]") {
+  DriveSetup setup = SmallDrive();
+  setup.options.duration_s = 1.0;
+  setup.options.camera.intrinsics.width = 32;
+  setup.options.camera.intrinsics.height = 24;
+  setup.options.output = {};
+  setup.options.wheel.seed = 7;
+  const auto dir = test::TempDir("drive_wheel");
+  const DriveResult result = Generate(setup, dir / "on", 2);
+  REQUIRE(result.complete);
+  CHECK(result.wheel_samples == 51);  // 50 Hz over [0, 1] s
+
+  const std::string csv = ReadFileCapped(dir / "on/mav0/wheel0/data.csv", 1 << 20);
+  REQUIRE(csv.starts_with("#timestamp [ns],speed [m s^-1]\n"));
+  REQUIRE(csv.ends_with("\n"));
+  CHECK(std::count(csv.begin(), csv.end(), '\n') == 52);  // header + 51 rows
+  CHECK(csv.find("\r") == std::string::npos);
+  const Drive drive = ReadDrive(dir / "on", {.require_manifest = true, .verify_hashes = true});
+  REQUIRE(drive.wheel.size() == 51u);
+  const Trajectory trajectory =
+      Trajectory::FromRoute(setup.scene.routes[0], setup.options.trajectory);
+  const WheelOdometerSimulator reference(trajectory, setup.options.wheel);
+  const std::vector<WheelSpeedSample> expected = reference.SamplesUntil(1'000'000'000);
+  REQUIRE(expected.size() == drive.wheel.size());
+  for (std::size_t k = 0; k < expected.size(); ++k) {
+    REQUIRE(drive.wheel[k].t_ns == static_cast<std::int64_t>(k) * 20'000'000);
+    REQUIRE(drive.wheel[k].speed_m_s == expected[k].speed_m_s);  // lossless
+  }
+  // Every 20 ms the wheel stamp coincides with a ground-truth stamp; the reading is the
+  // truth's body-frame forward speed, scaled by (1 + e), within 6 sigma of the white noise.
+  const double scale = 1.0 + reference.scale_factor_error();
+  for (std::size_t k = 0; k < drive.wheel.size(); ++k) {
+    const StampedState& s = drive.truth[2 * k];
+    REQUIRE(s.t_ns == drive.wheel[k].t_ns);
+    const double forward = (s.world_from_body.rotation.inverse() * s.v_world_m_s).x();
+    CHECK(std::abs(drive.wheel[k].speed_m_s - scale * forward) <
+          6.0 * setup.options.wheel.noise_sigma_m_s);
+  }
+
+  const YAML::Node yaml = YAML::LoadFile((dir / "on/mav0/wheel0/sensor.yaml").string());
+  CHECK(yaml["sensor_type"].as<std::string>() == "wheel_odometer");
+  CHECK(yaml["rate_hz"].as<double>() == 50.0);
+  CHECK(yaml["noise_sigma_m_s"].as<double>() == setup.options.wheel.noise_sigma_m_s);
+  const nlohmann::json m = Manifest(dir / "on");
+  CHECK(m["seeds"]["wheel"] == 7);
+  CHECK(m["wheel_samples"] == 51);
+  CHECK(m["wheel"]["scale_factor_error"].get<double>() == reference.scale_factor_error());
+  CHECK(m["files"].contains("mav0/wheel0/data.csv"));
+  CHECK(m["files"].contains("mav0/wheel0/sensor.yaml"));
+
+  setup.options.wheel.enabled = false;
+  const DriveResult off = Generate(setup, dir / "off", 1);
+  REQUIRE(off.complete);
+  CHECK(off.wheel_samples == 0);
+  CHECK_FALSE(std::filesystem::exists(dir / "off/mav0/wheel0"));
+  const nlohmann::json m_off = Manifest(dir / "off");
+  CHECK(m_off["wheel_samples"] == 0);
+  CHECK(m_off["wheel"]["enabled"] == false);
+  CHECK_FALSE(m_off["wheel"].contains("scale_factor_error"));
+  for (const auto& [path, hash] : m_off["files"].items()) {
+    CHECK(path.find("wheel0") == std::string::npos);
+  }
+  CHECK(ReadDrive(dir / "off").wheel.empty());
+  // The other streams do not depend on the odometer.
+  CHECK(m_off["files"]["mav0/imu0/data.csv"] == m["files"]["mav0/imu0/data.csv"]);
+  const std::string frame = "mav0/cam0/data/500000000.png";
+  CHECK(m_off["files"][frame] == m["files"][frame]);
+  std::filesystem::remove_all(dir);
+}
+
 TEST_CASE("drive: bad configs and folders are InputErrors naming the problem", "[drive]") {
   const auto config = DriveConfig("ci_winter_noon");
   CHECK_THROWS_WITH(PrepareDrive(config, Overrides({"camera.rate_hz=30"})),
@@ -148,6 +223,9 @@ TEST_CASE("drive: bad configs and folders are InputErrors naming the problem", "
   CHECK_THROWS_WITH(PrepareDrive(config, Overrides({"camera.widht=3"})), Contains("widht"));
   CHECK_THROWS_WITH(PrepareDrive(config, Overrides({"duration_s=.nan"})), Contains("duration_s"));
   CHECK_THROWS_WITH(PrepareDrive(config, Overrides({"imu.profile=nonesuch"})), Contains("nonesuch"));
+  CHECK_THROWS_WITH(PrepareDrive(config, Overrides({"wheel.noise_sigma_m_s=-1"})),
+                    Contains("wheel.noise_sigma_m_s"));
+  CHECK_THROWS_WITH(PrepareDrive(config, Overrides({"wheel.rate_hz=0"})), Contains("wheel.rate_hz"));
   CHECK_THROWS_WITH(PrepareDrive(config, Overrides({"route=nowhere"})), Contains("nowhere"));
   CHECK_THROWS_WITH(PrepareDrive(config, Overrides({"variants=[summer, parked_Z]"})),
                     Contains("parked_Z"));

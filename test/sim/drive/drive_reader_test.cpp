@@ -53,6 +53,7 @@ std::filesystem::path MakeDrive(const std::filesystem::path& root) {
                                     "w_RS_S_z [rad s^-1],a_RS_S_x [m s^-2],a_RS_S_y [m s^-2],"
                                     "a_RS_S_z [m s^-2]\n100,0.1,0.2,0.3,0,0,9.81\n110,0,0,0,1,2,3\n");
   w.WriteFile("mav0/gps0/data.csv", "#t\n100,40.35,-74.66,30,0.01,0,0,0,0.01,0,0,0,0.04,5\n");
+  w.WriteFile("mav0/wheel0/data.csv", "#timestamp [ns],speed [m s^-1]\n100,8.5\n120,-0.25\n");
   std::vector<StampedState> truth(2);
   truth[0].t_ns = 100;
   truth[1].t_ns = 150;
@@ -86,6 +87,10 @@ TEST_CASE("ReadDrive: streams, truth and frames of a written drive", "[drive]") 
   REQUIRE(d.gps.size() == 1);
   REQUIRE(d.gps[0].fix_type == GpsFixType::kRtkFixed);
   REQUIRE(d.gps[0].cov_enu_m2(2, 2) == 0.04);
+  REQUIRE(d.wheel.size() == 2);
+  REQUIRE(d.wheel[0].speed_m_s == 8.5);
+  REQUIRE(d.wheel[1].t_ns == 120);
+  REQUIRE(d.wheel[1].speed_m_s == -0.25);
   REQUIRE(d.truth.size() == 2);
   REQUIRE(d.manifest["seed"] == 1);
   const Image8 image = ReadFrameImage(d, 1);
@@ -111,6 +116,16 @@ TEST_CASE("ReadDrive: incomplete drives and corrupt files are input errors", "[d
                       Contains("expected a 8x6 one-channel 8-bit PNG, got 4x3x1"));
   REQUIRE_THROWS_AS(ReadDrive(dir / "nope"), InputError);
   std::filesystem::remove_all(dir);
+}
+
+TEST_CASE("ParseWheelCsv: unordered stamps, NaN and absurd speeds are input errors", "[drive]") {
+  const std::string header = "#timestamp [ns],speed [m s^-1]\n";
+  REQUIRE(ParseWheelCsv(header, "w.csv").empty());
+  REQUIRE_THROWS_WITH(ParseWheelCsv(header + "10,1\n10,2\n", "w.csv"),
+                      Contains("w.csv:3") && Contains("strictly increasing"));
+  REQUIRE_THROWS_WITH(ParseWheelCsv(header + "10,nan\n", "w.csv"), Contains("w.csv:2: column 2"));
+  REQUIRE_THROWS_WITH(ParseWheelCsv(header + "10,250\n", "w.csv"), Contains("speed out of range"));
+  REQUIRE_THROWS_WITH(ParseWheelCsv(header + "10,1,2\n", "w.csv"), Contains("w.csv:2"));
 }
 
 }  // namespace

@@ -79,5 +79,41 @@ TEST_CASE("EuRoC formats: GPS lines carry 9 covariance values and the fix type",
   CHECK(cells[13] == "5");
 }
 
+TEST_CASE("EuRoC formats: wheel lines carry the stamp and the speed, round-tripping exactly",
+          "[format]") {
+  CHECK(WheelCsvHeader() == "#timestamp [ns],speed [m s^-1]");
+  const std::vector<std::string> header = Split(WheelCsvHeader());
+  REQUIRE(header.size() == 2u);
+  for (const double speed : {8.25, 0.1, -0.37, 1.0 / 3.0, 13.899999999999999, 0.0, 1e-7}) {
+    const WheelSpeedSample s{1'403'636'579'758'555'392, speed};
+    const std::string line = WheelCsvLine(s);
+    const std::vector<std::string> cells = Split(line);
+    REQUIRE(cells.size() == 2u);
+    CHECK(cells[0] == "1403636579758555392");
+    CHECK(cells[1] == FormatDouble(speed));
+    CHECK(std::stod(cells[1]) == speed);  // lossless
+    CHECK(line.find('\n') == std::string::npos);
+  }
+  CHECK(WheelCsvLine({20'000'000, 8.25}) == "20000000,8.25");
+  CHECK(WheelCsvLine({0, -0.5}) == "0,-0.5");
+  CHECK(WheelCsvLine({40'000'000, 0.0}) == "40000000,0");
+}
+
+TEST_CASE("EuRoC formats: wheel0/sensor.yaml carries the nominal odometer model", "[format]") {
+  WheelOdometerOptions options;
+  options.rate_hz = 50.0;
+  options.noise_sigma_m_s = 0.03;
+  options.scale_factor_sigma = 0.004;
+  options.resolution_m_s = 0.01;
+  const YAML::Node yaml = YAML::Load(WheelSensorYaml(options));
+  CHECK(yaml["sensor_type"].as<std::string>() == "wheel_odometer");
+  CHECK_FALSE(yaml["comment"].as<std::string>().empty());
+  CHECK(yaml["rate_hz"].as<double>() == 50.0);
+  CHECK(yaml["noise_sigma_m_s"].as<double>() == 0.03);
+  CHECK(yaml["scale_factor_sigma"].as<double>() == 0.004);
+  CHECK(yaml["resolution_m_s"].as<double>() == 0.01);
+  CHECK(yaml.size() == 6u);  // the drawn scale-factor error is not revealed
+}
+
 }  // namespace
 }  // namespace semnav::sim
