@@ -55,6 +55,15 @@ PreintegratedImu IntegrateHold(const std::vector<ImuSample>& samples, std::int64
   return pim;
 }
 
+// Drops the samples (increasing stamps) before the one holding at t: that one and everything
+// after it stay.
+template <typename Sample>
+void EraseBeforeHolding(std::vector<Sample>& samples, std::int64_t t_ns) {
+  std::size_t keep = 0;
+  while (keep + 1 < samples.size() && samples[keep + 1].t_ns <= t_ns) ++keep;
+  samples.erase(samples.begin(), samples.begin() + static_cast<std::ptrdiff_t>(keep));
+}
+
 StampedState ToStamped(const NavState& s) {
   StampedState out;
   out.t_ns = s.t_ns;
@@ -328,13 +337,8 @@ std::optional<OdometryFrame> VisualInertialOdometry::Impl::OnFrame(const CameraF
   NavState state;
   if (keyframe_done) {
     state = keyframe_state;
-    // Keep the sample holding at the keyframe and everything after it.
-    std::size_t keep = 0;
-    while (keep + 1 < history.size() && history[keep + 1].t_ns <= keyframe_state.t_ns) ++keep;
-    history.erase(history.begin(), history.begin() + static_cast<std::ptrdiff_t>(keep));
-    std::size_t keep_wheel = 0;
-    while (keep_wheel + 1 < wheel.size() && wheel[keep_wheel + 1].t_ns <= keyframe_state.t_ns) ++keep_wheel;
-    wheel.erase(wheel.begin(), wheel.begin() + static_cast<std::ptrdiff_t>(keep_wheel));
+    EraseBeforeHolding(history, keyframe_state.t_ns);
+    EraseBeforeHolding(wheel, keyframe_state.t_ns);
   } else {
     const PreintegratedImu pim =
         IntegrateHold(history, keyframe_state.t_ns, frame.t_ns, options.estimation.imu,
