@@ -1,15 +1,40 @@
 # Geo-referenced map building, the mapping perspective of Murali et al. 2017 (s III-D):
 # forward VIO pass with GPS -> global batch refinement (IMU + GPS + reprojection, Ceres
 # SPARSE_SCHUR) -> landmark selection (nav/mapping/mapping_options.h). Every key is optional;
-# absent keys take the code defaults. `semnav map --gate off|mode|bayes` sets
+# absent keys take the code defaults. `semnav map --gate off|mode|bayes` sets gate.policy and
 # odometry.gate.policy. GPS lever arm comes from the drive (mav0/gps0/sensor.yaml).
+# Two gates: odometry.gate (the tracking class sets) picks the tracks the mapping drive's own
+# forward pass and refinement use; gate (the mapping class sets) picks the refined landmarks
+# the map keeps.
+gate:                        # landmark selection: configs/gates/mapping.yaml, with configs/gates/mapping_bayes.yaml's matrix
+  perspective: mapping
+  policy: mode
+  min_observations: 3
+  valid_classes: [Pole, RoadMarking, Pavement, SignSymbol, Tree, Building, Fence]
+  rejected_classes: [Sky, Pedestrian, Vehicle, Bike, Road]
+  bayes:
+    threshold: 0.5
+    smoothing: 0.01
+    confusion:
+      Sky: {Sky: 0.9043, Building: 0.0479, Pole: 0.0048, Tree: 0.0335, SignSymbol: 0.0048, Fence: 0.0048}
+      Building: {Sky: 0.0126, Building: 0.9372, Pole: 0.0063, Pavement: 0.0063, Tree: 0.0188, SignSymbol: 0.0063, Fence: 0.0063, Vehicle: 0.0063}
+      Pole: {Sky: 0.0649, Building: 0.1731, Pole: 0.5672, Pavement: 0.0433, Tree: 0.1082, SignSymbol: 0.0433}
+      RoadMarking: {RoadMarking: 0.0500, Road: 0.8075, Pavement: 0.1425}
+      Road: {Building: 0.0021, RoadMarking: 0.0103, Road: 0.9588, Pavement: 0.0247, Vehicle: 0.0041}
+      Pavement: {Building: 0.0618, RoadMarking: 0.0309, Road: 0.4327, Pavement: 0.3818, Fence: 0.0618, Pedestrian: 0.0309}
+      Tree: {Sky: 0.0174, Building: 0.0313, Pole: 0.0070, Pavement: 0.0070, Tree: 0.9304, Fence: 0.0070}
+      SignSymbol: {Sky: 0.0656, Building: 0.1750, Pole: 0.1313, Tree: 0.0656, SignSymbol: 0.5624}
+      Fence: {Building: 0.1538, Pole: 0.0385, Pavement: 0.0769, Tree: 0.0962, Fence: 0.6154, Vehicle: 0.0192}
+      Vehicle: {Building: 0.0362, Road: 0.0259, Pavement: 0.0155, Fence: 0.0103, Vehicle: 0.8966, Pedestrian: 0.0103, Bike: 0.0052}
+      Pedestrian: {Building: 0.0037, Pole: 0.0022, Pavement: 0.0030, Vehicle: 0.0015, Pedestrian: 0.9852, Bike: 0.0044}
+      Bike: {Building: 0.0275, Pavement: 0.0138, Fence: 0.0138, Vehicle: 0.0275, Pedestrian: 0.0551, Bike: 0.8623}
 odometry:
-  gate:                      # configs/gates/mapping.yaml, with configs/gates/mapping_bayes.yaml's matrix
-    perspective: mapping
+  gate:                      # the mapping drive's tracks: configs/gates/tracking.yaml, the same matrix
+    perspective: tracking
     policy: mode
     min_observations: 3
-    valid_classes: [Pole, RoadMarking, Pavement, SignSymbol, Tree, Building, Fence]
-    rejected_classes: [Sky, Pedestrian, Vehicle, Bike, Road]
+    valid_classes: [Building, Pole, RoadMarking, Road, Pavement, Tree, SignSymbol, Fence]
+    rejected_classes: [Sky, Pedestrian, Vehicle, Bike]
     bayes:
       threshold: 0.5
       smoothing: 0.01

@@ -6,7 +6,6 @@
 # Measured on the ci drives (docs/experiments.md): with the paper's set the gated GPS-denied
 # RMS is 1.9x the ungated one; with this set it is 0.9x. Every other key: configs/mapping/default.yaml.
 #   semnav map DRIVE -o MAP.sqlite --gate mode --config configs/mapping/keep_road.yaml
-odometry:
-  gate:
-    valid_classes: [Pole, RoadMarking, Road, Pavement, SignSymbol, Tree, Building, Fence]
-    rejected_classes: [Sky, Pedestrian, Vehicle, Bike]
+gate:
+  valid_classes: [Pole, RoadMarking, Road, Pavement, SignSymbol, Tree, Building, Fence]
+  rejected_classes: [Sky, Pedestrian, Vehicle, Bike]

@@ -106,7 +106,10 @@ void RunMap(const MapArgs& args, const Context& context) {
   if (args.drive.empty()) throw InputError("map: the DRIVE folder is required");
   if (args.output.empty()) throw InputError("map: -o MAP.sqlite is required");
   MappingOptions options = ReadMappingOptions(context.Config(args.config));
-  if (const auto policy = GateFlag(args.gate)) options.odometry.gate.policy = *policy;
+  if (const auto policy = GateFlag(args.gate)) {
+    options.gate.policy = *policy;
+    options.odometry.gate.policy = *policy;
+  }
   options.Validate();
 
   const LabelNoise label_noise = LoadLabelNoise(args.noise, args.seed);
@@ -163,7 +166,7 @@ void RunMap(const MapArgs& args, const Context& context) {
   j["drive"] = drive_root.string();
   j["status"] = std::string(Name(result.status));
   j["message"] = result.message;
-  j["gate_policy"] = std::string(EnumNames(GatePolicy{})[static_cast<int>(options.odometry.gate.policy)].name);
+  j["gate_policy"] = std::string(EnumNames(GatePolicy{})[static_cast<int>(options.gate.policy)].name);
   j["noise_name"] = noise_name;
   j["seed"] = args.seed;
   j["odometry_status"] = result.odometry_status;
@@ -180,7 +183,8 @@ void RunMap(const MapArgs& args, const Context& context) {
                  {"gps_missing", result.num_gps_missing},
                  {"tracks", result.odometry.tracks},
                  {"selection",
-                  {{"candidates", sc.candidates}, {"gate_rejected", sc.gate_rejected},
+                  {{"candidates", sc.candidates},
+                   {"tracking_gate_rejected", sc.tracking_gate_rejected}, {"gate_rejected", sc.gate_rejected},
                    {"too_few_keyframes", sc.too_few_keyframes},
                    {"triangulation_failed", sc.triangulation_failed}, {"large_error", sc.large_error},
                    {"small_angle", sc.small_angle}, {"depth_out_of_range", sc.depth_out_of_range},
@@ -219,7 +223,7 @@ void RegisterMapCommand(CLI::App& app, Context& context) {
   CLI::App* map = AddCommand(app, "map", "Build a geo-referenced landmark map from a drive (IMU + GPS + camera)");
   map->add_option("drive", a.drive, "Drive folder");
   map->add_option("-o,--output", a.output, "Map file (.sqlite)");
-  map->add_option("--gate", a.gate, "off | mode | bayes (overrides odometry.gate.policy)")
+  map->add_option("--gate", a.gate, "off | mode | bayes (overrides gate.policy and odometry.gate.policy)")
       ->check(CLI::IsMember({"off", "mode", "bayes"}));
   map->add_option("--noise", a.noise, "Segmentation noise config (configs/noise/*.yaml); none = perfect labels");
   map->add_option("--seed", a.seed, "Noise seed");

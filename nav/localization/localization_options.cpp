@@ -31,16 +31,6 @@ void MapMatchingOptions::Validate() const {
   }
 }
 
-GateOptions NavigationGateOptions() {
-  GateOptions g;
-  g.perspective = GatePerspective::kNavigation;
-  g.policy = GatePolicy::kMode;
-  g.min_observations = 3;
-  g.valid_classes = {"Pole", "RoadMarking", "Pavement", "SignSymbol", "Tree", "Building", "Fence"};
-  g.rejected_classes = {"Sky", "Pedestrian", "Vehicle", "Bike", "Road"};
-  return g;
-}
-
 void LocalizationOptions::Validate() const {
   odometry.Validate();
   try {

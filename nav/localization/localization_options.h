@@ -85,13 +85,10 @@ struct MapMatchingOptions {
   void Validate() const;
 };
 
-/// The gate options of configs/gates/navigation.yaml (perspective navigation, policy mode).
-GateOptions NavigationGateOptions();
-
 /// Everything GPS-denied navigation is configured by (see the file comment).
 struct LocalizationOptions {
   OdometryOptions odometry;
-  GateOptions gate = NavigationGateOptions();
+  GateOptions gate = PaperGateOptions(GatePerspective::kNavigation);  // configs/gates/navigation.yaml
   MapMatchingOptions matching;
 
   template <typename Io>

@@ -149,8 +149,13 @@ MapMatchResult MatchMapLandmarks(const std::vector<MapCandidate>& candidates,
       continue;
     }
     if (gate_on) {
-      const bool observation_ok = f.has_track ? gate.Decide(f.track_labels).Usable()
-                                              : (f.label != SemanticClass::kVoid && gate.IsValid(f.label));
+      LabelHistogram all = c.label_counts;
+      if (f.has_track) {
+        all.Merge(f.track_labels);
+      } else {
+        all.Add(f.label);
+      }
+      const bool observation_ok = gate.Decide(all).Usable();
       if (!observation_ok) {
         ++stats.rejected_observation_class;
         continue;

@@ -14,9 +14,14 @@
 //     observation's octave: the Hamming distance is the minimum over the landmark's stored
 //     descriptors; best <= max_hamming_distance and best < lowe_ratio * second best;
 //  4. chi-square check of the predicted reprojection error: e^T S^-1 e <= chi2_threshold;
-//  5. gate on the observation side: the label history of the tracked feature at the
-//     keypoint (a tracker observation within track_association_px) must be accepted by the
-//     gate, or, without a track, the label at the keypoint must be a valid class;
+//  5. gate on the observation side: the matched keypoint is one more imaged feature of the
+//     map landmark, so its labels (the label history of the tracked feature at the keypoint,
+//     a tracker observation within track_association_px, or without a track the label at the
+//     keypoint) are added to the landmark's label counts and the gate must accept the sum:
+//     "the mode of the labels from all tracked 2D imaged features of the same 3D landmark"
+//     (s III-D). A current history that outweighs the map's counts with an invalid class (a
+//     parked car now in front of a facade) rejects the match; a young track's few noisy
+//     labels do not;
 //  6. one landmark per feature (lowest distance wins, then lowest landmark id), at most
 //     max_matches matches, lowest distance first.
 // Deterministic (no randomness; ties broken by id and feature index).

@@ -407,8 +407,10 @@ MapBuildResult BuildLandmarkMap(const MapBuildInput& input, const MappingOptions
     }
   }
 
-  // Final label histograms and gate decisions from the forward pass's gate log.
-  const SemanticGate gate(options.odometry.gate);
+  // Final label histograms from the forward pass's gate log: the tracking gate decides which
+  // tracks the refinement uses, the mapping gate which refined landmarks the map keeps.
+  const SemanticGate track_gate(options.odometry.gate);
+  const SemanticGate map_gate(options.gate);
   std::map<std::int64_t, LabelHistogram> final_counts;
   for (const GateLogRow& row : odometry.gate_log) {
     final_counts[static_cast<std::int64_t>(row.id)] = row.counts;
@@ -438,8 +440,8 @@ MapBuildResult BuildLandmarkMap(const MapBuildInput& input, const MappingOptions
     const auto counts = final_counts.find(id);
     const LabelHistogram histogram =
         counts != final_counts.end() ? counts->second : LabelHistogram{};
-    if (!gate.Decide(histogram).Usable()) {
-      ++result.selection.gate_rejected;
+    if (!track_gate.Decide(histogram).Usable()) {
+      ++result.selection.tracking_gate_rejected;
       continue;
     }
     if (static_cast<int>(c.observations.size()) < options.selection.min_keyframes) {
@@ -617,7 +619,7 @@ MapBuildResult BuildLandmarkMap(const MapBuildInput& input, const MappingOptions
   provenance.source_drive = input.source_drive;
   provenance.config_yaml = result.config_yaml;
   provenance.semnav_version = input.semnav_version;
-  provenance.gate_policy = PolicyName(options.odometry.gate.policy);
+  provenance.gate_policy = PolicyName(options.gate.policy);
   provenance.created_by = input.created_by;
   provenance.extra = input.extra_metadata;
   provenance.extra["landmark_covariance"] =
@@ -632,6 +634,12 @@ MapBuildResult BuildLandmarkMap(const MapBuildInput& input, const MappingOptions
   for (Candidate& c : candidates) {
     if (!c.active) {  // fell below min_keyframes in the refinement's outlier removal
       ++result.selection.too_few_keyframes;
+      continue;
+    }
+    const auto counts = final_counts.find(c.track_id);
+    const LabelHistogram histogram = counts != final_counts.end() ? counts->second : LabelHistogram{};
+    if (!map_gate.Decide(histogram).Usable()) {
+      ++result.selection.gate_rejected;
       continue;
     }
     const Eigen::Vector3d p(c.p[0], c.p[1], c.p[2]);
@@ -694,8 +702,7 @@ MapBuildResult BuildLandmarkMap(const MapBuildInput& input, const MappingOptions
       Eigen::Matrix3d cov = inverse.selfadjointView<Eigen::Upper>();
       if (cov.allFinite()) l.covariance_m2 = cov;
     }
-    const auto counts = final_counts.find(c.track_id);
-    if (counts != final_counts.end()) l.label_counts = counts->second;
+    l.label_counts = histogram;
     l.semantic_class = ModeOf(l.label_counts);
     int track_length = 0;
     for (const LandmarkObs& o : c.observations) track_length = std::max(track_length, o.record->track_length);

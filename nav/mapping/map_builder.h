@@ -2,8 +2,8 @@
 // Geo-referenced map building, the paper's mapping perspective (Murali, Chiu et al. ICRA
 // 2017, s III-D, Fig. 3: IMU, GPS and feature-track factors, the gate's c on every landmark):
 //
-//  1. Forward pass: VisualInertialOdometry (tracker -> semantic gate with the mapping class
-//     sets -> sliding-window smoother) over the whole drive, with a keyframe hook that adds
+//  1. Forward pass: VisualInertialOdometry (tracker -> semantic gate with the tracking class
+//     sets, odometry.gate -> sliding-window smoother) over the whole drive, with a keyframe hook that adds
 //     the GPS antenna position at the keyframe stamp (a fix at the stamp, else the linear
 //     interpolation of the two fixes around it within gps.max_time_offset_s; fixes of type
 //     kNone are outages) and records every keyframe's tracked observations (pixel, label,
@@ -12,11 +12,12 @@
 //     landmarks eliminated first, fixed thread count): preintegrated IMU factors between
 //     consecutive keyframes, re-integrated from the raw samples at the forward pass's biases;
 //     GPS position factors with a robust loss (multipath); reprojection factors (robust loss)
-//     of every gate-accepted track seen in >= selection.min_keyframes keyframes, triangulated
+//     of every track the tracking gate accepts, seen in >= selection.min_keyframes keyframes, triangulated
 //     (midpoint) from the forward poses; a prior on the first keyframe (the initial-state
 //     prior of the forward pass). refinement.rounds rounds; after each, observations above
 //     refinement.outlier_threshold_px are removed.
-//  3. Landmark selection: gate accepted (odometry.gate on the track's final label histogram),
+//  3. Landmark selection: accepted by the mapping gate (`gate`, on the track's final label
+//     histogram),
 //     >= min_keyframes inlier keyframe observations, mean reprojection error, triangulation
 //     angle and depth range (mapping_options.h). Each landmark's covariance is the inverse of
 //     its 3x3 Gauss-Newton information from its own reprojection factors with the keyframe
@@ -104,7 +105,8 @@ struct RefinementSummary {
 /// Why candidate landmarks were not selected (a track counts once, at its first failure).
 struct SelectionCounts {
   int candidates = 0;          // tracks seen in at least two keyframes
-  int gate_rejected = 0;       // gate not accepting (reject or undecided)
+  int tracking_gate_rejected = 0;  // tracking gate (odometry.gate) not accepting: not refined
+  int gate_rejected = 0;       // mapping gate not accepting (reject or undecided): refined, not kept
   int too_few_keyframes = 0;   // fewer than min_keyframes (inlier) keyframe observations
   int triangulation_failed = 0;  // midpoint triangulation failed (parallax, depth, error)
   int large_error = 0;         // mean reprojection error above the limit

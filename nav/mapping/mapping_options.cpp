@@ -6,21 +6,16 @@
 
 namespace semnav {
 
-MappingOptions::MappingOptions() {
-  // configs/gates/mapping.yaml: the classes Murali et al. 2017 s III-D found useful for maps.
-  odometry.gate.perspective = GatePerspective::kMapping;
-  odometry.gate.policy = GatePolicy::kMode;
-  odometry.gate.min_observations = 3;
-  odometry.gate.valid_classes = {"Pole", "RoadMarking", "Pavement", "SignSymbol",
-                                 "Tree", "Building",    "Fence"};
-  odometry.gate.rejected_classes = {"Sky", "Pedestrian", "Vehicle", "Bike", "Road"};
-}
-
 void MappingOptions::Validate() const {
   try {
     odometry.Validate();
   } catch (const InputError& e) {
     throw InputError(std::string("mapping options: odometry: ") + e.what());
+  }
+  try {
+    gate.Validate();
+  } catch (const InputError& e) {
+    throw InputError(std::string("mapping options: gate: ") + e.what());
   }
   if (!(selection.min_depth_m < selection.max_depth_m)) {
     throw InputError("mapping options: selection.min_depth_m (" +
@@ -33,6 +28,8 @@ void MappingOptions::Validate() const {
 MappingOptions ReadMappingOptions(const ConfigDocument& doc) {
   // Gate class names first, so a typo is reported with its file and line.
   if (doc.root().IsMap()) {
+    const YAML::Node selection_gate = doc.root()["gate"];
+    if (selection_gate.IsDefined() && !selection_gate.IsNull()) ReadGateOptions(doc, selection_gate, "gate");
     const YAML::Node odometry = doc.root()["odometry"];
     if (odometry.IsDefined() && odometry.IsMap()) {
       const YAML::Node gate = odometry["gate"];

@@ -5,8 +5,18 @@
 // keyframe descriptors. One YAML node holds everything, so the effective config stored in a
 // map's metadata is self-contained. Preset: configs/mapping/default.yaml.
 //
+// Two gates, two of the paper's perspectives: the mapping drive's own motion estimate (the
+// forward pass and the refinement) uses its tracked features as odometry does, gated with the
+// tracking class sets (odometry.gate); which refined landmarks are *preserved in the map* for
+// later sessions is the mapping gate (`gate`, the mapping class sets: "the semantic class
+// labels that were rejected for landmark selection were Sky, Pedestrian, Vehicle, Bike,
+// Road", s III-D). Road features are static within one drive (the paper's objection is that
+// their shadows change between drives), so they steady the mapping drive's poses without
+// entering the map.
+//
 //   odometry: {...}     # OdometryOptions (configs/odometry/default.yaml keys); its gate node
-//                       # defaults to the mapping class sets (configs/gates/mapping.yaml)
+//                       # is the tracking gate (configs/gates/tracking.yaml)
+//   gate: {...}         # GateOptions of landmark selection (configs/gates/mapping.yaml)
 //   gps: {...}          # GpsUseOptions
 //   refinement: {...}   # RefinementOptions
 //   selection: {...}    # LandmarkSelectionOptions
@@ -18,6 +28,7 @@
 #include "nav/core/config.h"
 #include "nav/estimation/smoother_options.h"
 #include "nav/odometry/odometry_options.h"
+#include "nav/semantic/gate_options.h"
 
 namespace semnav {
 
@@ -71,7 +82,7 @@ struct RefinementOptions {
   }
 };
 
-/// Which refined landmarks enter the map (besides the gate, odometry.gate).
+/// Which refined landmarks enter the map (besides the mapping gate).
 struct LandmarkSelectionOptions {
   int min_keyframes = 3;                       // keyframe observations after outlier removal [-]
   double max_mean_reprojection_error_px = 2.0; // mean over its keyframe observations [px]
@@ -108,9 +119,8 @@ struct KeyframeDescriptorOptions {
 
 /// Everything map building is configured by (see the file comment).
 struct MappingOptions {
-  MappingOptions();  // odometry.gate = the mapping class sets (configs/gates/mapping.yaml)
-
-  OdometryOptions odometry;
+  OdometryOptions odometry;  // its gate: the tracking class sets, as for odometry
+  GateOptions gate = PaperGateOptions(GatePerspective::kMapping);  // configs/gates/mapping.yaml
   GpsUseOptions gps;
   RefinementOptions refinement;
   LandmarkSelectionOptions selection;
@@ -119,6 +129,7 @@ struct MappingOptions {
   template <typename Io>
   void Map(Io& io) {
     io("odometry", odometry);
+    io("gate", gate);
     io("gps", gps);
     io("refinement", refinement);
     io("selection", selection);
@@ -130,7 +141,7 @@ struct MappingOptions {
   void Validate() const;
 };
 
-/// Reads mapping options from a document; the gate class names (odometry.gate) are checked
+/// Reads mapping options from a document; the class names of both gates are checked
 /// with file and line first (ReadGateOptions). Throws InputError.
 MappingOptions ReadMappingOptions(const ConfigDocument& doc);
 

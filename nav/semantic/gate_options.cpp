@@ -24,6 +24,16 @@ std::span<const EnumName<GatePerspective>> EnumNames(GatePerspective) {
   return kNames;
 }
 
+GateOptions PaperGateOptions(GatePerspective perspective) {
+  GateOptions g;  // the tracking perspective's class sets
+  g.perspective = perspective;
+  if (perspective != GatePerspective::kTracking) {
+    g.valid_classes = {"Pole", "RoadMarking", "Pavement", "SignSymbol", "Tree", "Building", "Fence"};
+    g.rejected_classes = {"Sky", "Pedestrian", "Vehicle", "Bike", "Road"};
+  }
+  return g;
+}
+
 void GateOptions::Validate() const {
   std::array<std::string, kNumSemanticClasses> seen_in;
   const auto check_list = [&](const std::vector<std::string>& names, const char* field) {

@@ -123,6 +123,12 @@ struct GateOptions {
   std::array<bool, kNumSemanticClasses> ValidMask() const;
 };
 
+/// The paper's class sets of one perspective, policy mode (configs/gates/<perspective>.yaml):
+/// tracking rejects the non-static and far-away classes (Sky, Vehicle, Pedestrian, Bike; s
+/// III-C), mapping and navigation reject Road as well ("the semantic class labels that were
+/// rejected for landmark selection were Sky, Pedestrian, Vehicle, Bike, Road", s III-D/E).
+GateOptions PaperGateOptions(GatePerspective perspective);
+
 /// Reads the gate options at `node` (key path `key_path`, "" for the document root) of a
 /// document: class names are checked first so an unknown one is reported as
 /// "file:line: valid_classes[2]: unknown semantic class 'Foo' (...)"; then the Map pattern

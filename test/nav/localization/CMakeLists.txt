@@ -1,5 +1,5 @@
 semnav_test(nav/localization
-  SOURCES map_localizer_test.cpp map_file_writer.cpp
+  SOURCES map_localizer_test.cpp map_matcher_test.cpp map_file_writer.cpp
   DEPS nav/localization nav/mapping)
 target_link_libraries(test_nav_localization PRIVATE semnav_dep_geographiclib)
 

@@ -231,7 +231,7 @@ TEST_CASE("MapLocalizer: gate off matches Road landmarks that the navigation gat
   }
   MapMatchingOptions mo = TestOptions(GatePolicy::kMode).matching;
   mo.max_matches = 100000;  // no cap: compare what the gate lets through
-  GateOptions gate_mode = NavigationGateOptions();
+  GateOptions gate_mode = PaperGateOptions(GatePerspective::kNavigation);
   GateOptions gate_off = gate_mode;
   gate_off.policy = GatePolicy::kOff;
   const MapMatchResult on = MatchMapLandmarks(candidates, features, truth.world_from_body,

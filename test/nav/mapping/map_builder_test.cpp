@@ -87,6 +87,7 @@ MapBuildInput InputOf(const SyntheticDrive& d) {
 
 MappingOptions TestOptions(GatePolicy policy) {
   MappingOptions o;
+  o.gate.policy = policy;
   o.odometry.gate.policy = policy;
   o.odometry.tracking.max_tracks = 200;
   o.odometry.tracking.orb.num_features = 400;
@@ -153,10 +154,16 @@ TEST_CASE("BuildLandmarkMap: the mode gate keeps rejected classes out; off keeps
   CHECK(CountOf(mode, "Building") > 10);
   CHECK(CountOf(mode, "Road") == 0);
   CHECK(CountOf(mode, "Vehicle") == 0);
-  CHECK(mode.selection.gate_rejected > 0);
   CHECK(CountOf(off, "Road") > 0);
   CHECK(CountOf(off, "Building") > 0);
   CHECK(off.selection.gate_rejected == 0);
+  CHECK(off.selection.tracking_gate_rejected == 0);
+  // Two gates: the tracking gate keeps the Vehicle tracks out of the refinement; the Road
+  // landmarks are refined (the tracking class sets allow Road) and then left out of the map
+  // by the mapping gate, so the refinement holds more landmarks than the map.
+  CHECK(mode.selection.tracking_gate_rejected > 0);
+  CHECK(mode.selection.gate_rejected > 0);
+  CHECK(mode.refinement.num_landmarks > mode.num_landmarks);
   // Every selected landmark meets the selection limits.
   CHECK(mode.mean_reprojection_error_px <= TestOptions(GatePolicy::kMode).selection.max_mean_reprojection_error_px);
 }
@@ -210,17 +217,24 @@ TEST_CASE("BuildLandmarkMap: bad input is an InputError", "[mapping]") {
   CHECK_THROWS_AS(BuildLandmarkMap(InputOf(Drive()), bad), InputError);
 }
 
-TEST_CASE("MappingOptions: defaults are the mapping gate; the preset file reads", "[mapping]") {
-  const MappingOptions defaults;
-  CHECK(defaults.odometry.gate.perspective == GatePerspective::kMapping);
-  const SemanticGate gate(defaults.odometry.gate);
-  CHECK_FALSE(gate.IsValid(SemanticClass::kRoad));
-  CHECK(gate.IsValid(SemanticClass::kBuilding));
+TEST_CASE("MappingOptions: selection uses the mapping gate, the drive's tracks the tracking gate; "
+          "the preset file reads", "[mapping]") {
+  const auto check_gates = [](const MappingOptions& o) {
+    CHECK(o.gate.perspective == GatePerspective::kMapping);
+    const SemanticGate map_gate(o.gate);
+    CHECK_FALSE(map_gate.IsValid(SemanticClass::kRoad));
+    CHECK(map_gate.IsValid(SemanticClass::kBuilding));
+    CHECK(o.odometry.gate.perspective == GatePerspective::kTracking);
+    const SemanticGate track_gate(o.odometry.gate);
+    CHECK(track_gate.IsValid(SemanticClass::kRoad));
+    CHECK_FALSE(track_gate.IsValid(SemanticClass::kVehicle));
+  };
+  check_gates(MappingOptions{});
   const char* source = std::getenv("SEMNAV_SOURCE_DIR");
   REQUIRE(source != nullptr);
   const MappingOptions preset =
       LoadMappingOptions(std::filesystem::path(source) / "configs" / "mapping" / "default.yaml");
-  CHECK(preset.odometry.gate.perspective == GatePerspective::kMapping);
+  check_gates(preset);
   CHECK(preset.refinement.rounds == 2);
   CHECK_THROWS_AS(LoadMappingOptions(std::filesystem::path(source) / "configs" / "mapping" /
                                          "default.yaml",
@@ -229,6 +243,10 @@ TEST_CASE("MappingOptions: defaults are the mapping gate; the preset file reads"
   CHECK_THROWS_AS(LoadMappingOptions(std::filesystem::path(source) / "configs" / "mapping" /
                                          "default.yaml",
                                      {ParseConfigOverride("odometry.gate.valid_classes=[Foo]")}),
+                  InputError);
+  CHECK_THROWS_AS(LoadMappingOptions(std::filesystem::path(source) / "configs" / "mapping" /
+                                         "default.yaml",
+                                     {ParseConfigOverride("gate.valid_classes=[Foo]")}),
                   InputError);
 }
 

@@ -2,6 +2,8 @@
 
 #include <cstdlib>
 #include <filesystem>
+#include <string>
+#include <utility>
 
 #include <catch2/catch.hpp>
 
@@ -39,6 +41,18 @@ TEST_CASE("Gate presets: class sets per perspective follow the paper", "[semanti
     CHECK(navigation.IsValid(c));
   }
   CHECK(mapping.options().policy == GatePolicy::kMode);
+  // The compiled presets (the defaults of odometry, map building and navigation) are the files.
+  for (const auto& [perspective, file] : {std::pair{GatePerspective::kTracking, "tracking"},
+                                          std::pair{GatePerspective::kMapping, "mapping"},
+                                          std::pair{GatePerspective::kNavigation, "navigation"}}) {
+    INFO(file);
+    const SemanticGate compiled(PaperGateOptions(perspective));
+    const SemanticGate preset(LoadGateOptions(SourceDir() / "configs/gates" / (std::string(file) + ".yaml")));
+    CHECK(compiled.options().perspective == preset.options().perspective);
+    CHECK(compiled.options().policy == preset.options().policy);
+    CHECK(compiled.options().min_observations == preset.options().min_observations);
+    for (C c : kAllSemanticClasses) CHECK(compiled.IsValid(c) == preset.IsValid(c));
+  }
 }
 
 TEST_CASE("Gate presets: the bayes mapping preset reads Pavement seen as Road as Pavement",

@@ -17,12 +17,8 @@ LabelHistogram Histogram(std::initializer_list<std::pair<C, int>> counts, int vo
 }
 
 GateOptions MappingOptions(GatePolicy policy) {
-  GateOptions o;
-  o.perspective = GatePerspective::kMapping;
+  GateOptions o = PaperGateOptions(GatePerspective::kMapping);
   o.policy = policy;
-  o.valid_classes = {"Pole", "RoadMarking", "Pavement", "SignSymbol", "Tree", "Building", "Fence"};
-  o.rejected_classes = {"Sky", "Pedestrian", "Vehicle", "Bike", "Road"};
-  o.min_observations = 3;
   return o;
 }
 
