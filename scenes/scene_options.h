@@ -108,6 +108,10 @@ struct TextureOptions {
   double ground_px_per_m = 64.0;   // asphalt / paving [px/m]
   double ground_tile_m = 4.0;      // ground quads sample a random window of this size [m]
   int object_px = 256;             // bark, car, sign, foliage textures [px]
+  // Contrast of the asphalt's cracks, patches, stains, aggregate and grain against its plain
+  // tone: 1 as drawn, 0 a uniform surface whose only image features are shadows and paint
+  // (what Murali et al. 2017 s III-D say of real roads) [-].
+  double asphalt_detail = 1.0;
 
   template <typename Io>
   void Map(Io& io) {
@@ -117,6 +121,7 @@ struct TextureOptions {
     io("ground_px_per_m", ground_px_per_m, Bounds::Closed(8.0, 256.0));
     io("ground_tile_m", ground_tile_m, Bounds::Closed(0.5, 20.0));
     io("object_px", object_px, Bounds::Closed(32, 1024));
+    io("asphalt_detail", asphalt_detail, Bounds::Closed(0.0, 1.0));
   }
 };
 

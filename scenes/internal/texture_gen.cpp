@@ -109,6 +109,15 @@ class Canvas {
     }
   }
   // Independent per-pixel grain (grey).
+  // Every pixel towards `base`: px = base + keep (px - base).
+  void Flatten(const Rgb& base, float keep) {
+    for (Rgb& p : px_) {
+      p.r = base.r + keep * (p.r - base.r);
+      p.g = base.g + keep * (p.g - base.g);
+      p.b = base.b + keep * (p.b - base.b);
+    }
+  }
+
   void Grain(RandomSequence& rng, float amplitude) {
     for (Rgb& p : px_) {
       const float d = amplitude * static_cast<float>(rng.Uniform(-1.0, 1.0));
@@ -222,9 +231,10 @@ std::string RandomWord(RandomSequence& rng, int n) {
 
 }  // namespace
 
-RgbImage MakeAsphalt(RandomSequence& rng, int size, double px_per_m) {
+RgbImage MakeAsphalt(RandomSequence& rng, int size, double px_per_m, double detail) {
   const float base = static_cast<float>(rng.Uniform(0.24, 0.32));
-  Canvas c(size, size, {base, base, base * 1.02f});
+  const Rgb tone{base, base, base * 1.02f};
+  Canvas c(size, size, tone);
   c.Fbm(rng, 0.05f, 3.0 * px_per_m, 4);
   // Repair patches with a sharp edge.
   const int patches = static_cast<int>(rng.UniformInt(4));
@@ -242,6 +252,7 @@ RgbImage MakeAsphalt(RandomSequence& rng, int size, double px_per_m) {
   c.Specks(rng, size * size / 60, 1.6, 0.1f, 0.6f);
   for (int i = 0; i < 10; ++i) c.Crack(rng, static_cast<int>(rng.Uniform(40, 400)), {0.08f, 0.08f, 0.08f});
   c.Grain(rng, 0.06f);
+  if (detail < 1.0) c.Flatten(tone, static_cast<float>(detail));
   return c.ToImage();
 }
 

@@ -25,8 +25,9 @@ enum class Season : std::uint8_t { kSpring, kSummer, kAutumn };
 /// Kinds of sign plate.
 enum class SignKind : std::uint8_t { kStop, kSpeedLimit, kParking, kCrossing, kStreetName };
 
-/// Asphalt: grain, aggregate specks, cracks, repair patches, oil stains. `size` px square.
-RgbImage MakeAsphalt(RandomSequence& rng, int size, double px_per_m);
+/// Asphalt: grain, aggregate specks, cracks, repair patches, oil stains. `size` px square;
+/// `detail` in [0, 1] scales their contrast against the plain tone (1: as drawn).
+RgbImage MakeAsphalt(RandomSequence& rng, int size, double px_per_m, double detail);
 /// Paving slabs with joints, per-slab tone and stains; `size` px square.
 RgbImage MakePaving(RandomSequence& rng, int size, double px_per_m);
 /// Granite kerb stones (about 1 m long) with joints; width x height px.

@@ -19,7 +19,7 @@ void TownBuilder::MakeSharedMaterials() {
   for (int i = 0; i < n_ground; ++i) {
     RandomSequence r = Rng("tex/asphalt", static_cast<std::uint64_t>(i));
     asphalt_.push_back(AddMaterial("asphalt_" + std::to_string(i),
-        AddTexture("asphalt_" + std::to_string(i), MakeAsphalt(r, T_.ground_px, T_.ground_px_per_m))));
+        AddTexture("asphalt_" + std::to_string(i), MakeAsphalt(r, T_.ground_px, T_.ground_px_per_m, T_.asphalt_detail))));
     RandomSequence p = Rng("tex/paving", static_cast<std::uint64_t>(i));
     paving_.push_back(AddMaterial("paving_" + std::to_string(i),
         AddTexture("paving_" + std::to_string(i), MakePaving(p, T_.ground_px, T_.ground_px_per_m))));

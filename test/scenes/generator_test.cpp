@@ -36,6 +36,17 @@ const GeneratedScene& CiScene() {
   return scene;
 }
 
+tinygltf::Model ParseGlb(const std::vector<unsigned char>& glb) {
+  tinygltf::Model model;
+  tinygltf::TinyGLTF loader;
+  std::string err, warn;
+  const bool ok = loader.LoadBinaryFromMemory(&model, &err, &warn, glb.data(),
+                                              static_cast<unsigned int>(glb.size()));
+  INFO(err << warn);
+  REQUIRE(ok);
+  return model;
+}
+
 struct Parsed {
   tinygltf::Model model;
   std::vector<std::string> node_class;    // inherited semantic_class per node ("" = none)
@@ -50,13 +61,7 @@ std::string StringExtra(const tinygltf::Value& extras, const char* key) {
 const Parsed& CiParsed() {
   static const Parsed parsed = [] {
     Parsed p;
-    tinygltf::TinyGLTF loader;
-    std::string err, warn;
-    const auto& glb = CiScene().glb;
-    const bool ok = loader.LoadBinaryFromMemory(&p.model, &err, &warn, glb.data(),
-                                                static_cast<unsigned int>(glb.size()));
-    INFO(err << warn);
-    REQUIRE(ok);
+    p.model = ParseGlb(CiScene().glb);
     p.node_class.assign(p.model.nodes.size(), "");
     p.node_variant.assign(p.model.nodes.size(), "");
     std::function<void(int, const std::string&, const std::string&)> walk =
@@ -74,6 +79,20 @@ const Parsed& CiParsed() {
     return p;
   }();
   return parsed;
+}
+
+// Detail for corner detectors: mean absolute horizontal gradient of the luminance [0..255].
+double MeanGradient(const tinygltf::Image& img) {
+  double grad = 0.0;
+  const int c = img.component;
+  for (int y = 0; y < img.height; ++y) {
+    for (int x = 1; x < img.width; ++x) {
+      const auto* a = &img.image[static_cast<std::size_t>((y * img.width + x - 1) * c)];
+      const auto* b = a + c;
+      grad += std::abs((a[0] + a[1] + a[2]) - (b[0] + b[1] + b[2])) / 3.0;
+    }
+  }
+  return grad / (img.height * (img.width - 1));
 }
 
 std::size_t Triangles(const tinygltf::Model& m, int mesh) {
@@ -278,21 +297,36 @@ TEST_CASE("GenerateScene: textures are embedded PNGs, varied and detailed", "[sc
     distinct.insert(img.image);
     if (img.name.rfind("building_", 0) == 0) {
       ++facades;
-      // Detail for corner detectors: mean absolute horizontal gradient of the luminance.
-      double grad = 0.0;
-      const int c = img.component;
-      for (int y = 0; y < img.height; ++y) {
-        for (int x = 1; x < img.width; ++x) {
-          const auto* a = &img.image[static_cast<std::size_t>((y * img.width + x - 1) * c)];
-          const auto* b = a + c;
-          grad += std::abs((a[0] + a[1] + a[2]) - (b[0] + b[1] + b[2])) / 3.0;
-        }
-      }
-      REQUIRE(grad / (img.height * (img.width - 1)) > 2.0);
+      REQUIRE(MeanGradient(img) > 2.0);
     }
   }
   REQUIRE(distinct.size() == m.images.size());  // no two textures alike
   REQUIRE(facades == CiScene().stats.objects_per_class[LabelIndex(SemanticClass::kBuilding)]);
+}
+
+TEST_CASE("GenerateScene: asphalt_detail flattens the asphalt and nothing else", "[scenes]") {
+  SceneOptions smooth = CiOptions();
+  smooth.textures.asphalt_detail = 0.15;
+  GenerateRequest request;
+  request.top_down_px = 0;
+  const tinygltf::Model a = ParseGlb(GenerateScene(smooth, request).glb);
+  const tinygltf::Model& b = CiParsed().model;
+  REQUIRE(a.images.size() == b.images.size());
+  int asphalt = 0;
+  for (std::size_t i = 0; i < a.images.size(); ++i) {
+    INFO(b.images[i].name);
+    REQUIRE(a.images[i].name == b.images[i].name);
+    if (b.images[i].name.rfind("asphalt_", 0) == 0) {
+      ++asphalt;
+      const double drawn = MeanGradient(b.images[i]), flat = MeanGradient(a.images[i]);
+      CHECK(drawn > 3.0);
+      // 8-bit rounding of the flattened texture adds up to about half a level.
+      CHECK(flat == Approx(0.15 * drawn).margin(0.6));
+    } else {
+      CHECK(a.images[i].image == b.images[i].image);
+    }
+  }
+  CHECK(asphalt > 0);
 }
 
 TEST_CASE("GenerateScene: the top-down picture is a PNG", "[scenes]") {
