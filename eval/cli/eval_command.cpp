@@ -10,6 +10,10 @@
 //    precision = TP / (TP + FP), recall = TP / (TP + FN) (recall_decided leaves out valid
 //    tracks that ended undecided, i.e. too short to decide). Tracks whose observations all fell on
 //    void ground truth are not scored (counted).
+//  - Map matches of a GPS-denied run (RUN/map_match_log.csv): each matched landmark projected
+//    into the true camera at the keyframe; per map class the matches, those within
+//    kTrueMatchPx of the keypoint ("true"), the median and p90 of that error, and the matches
+//    whose keypoint's ground-truth class (labels0) is another class. Absent for odometry runs.
 // Prints a table, or with --json exactly one JSON object; writes RUN/metrics.json (the same
 // object) atomically. `eval` also hosts subcommands (`eval seg`, added elsewhere): the RUN
 // positional is then not used.
@@ -35,6 +39,7 @@
 #include "nav/core/semantic_class.h"
 #include "nav/core/time.h"
 #include "nav/core/trajectory.h"
+#include "nav/localization/map_localizer.h"
 #include "nav/odometry/visual_inertial_odometry.h"
 #include "nav/semantic/gate_log.h"
 #include "sim/drive/drive_reader.h"
@@ -193,6 +198,81 @@ nlohmann::json NeesMetrics(const std::filesystem::path& run, const Trajectory& e
           {"pose_mean", eval::ComputeStats(pose).mean}};
 }
 
+// A map match whose landmark projects this close to the keypoint in the true camera is a
+// true correspondence: the keypoints' localization error and the map's own error stay below
+// it on rendered drives (ORB level 0-2; the map builder keeps landmarks under 2 px mean).
+constexpr double kTrueMatchPx = 3.0;
+
+nlohmann::json MapMatchMetrics(const std::filesystem::path& run, const sim::Drive& drive,
+                               const Trajectory& truth) {
+  const std::filesystem::path path = run / "map_match_log.csv";
+  if (!std::filesystem::exists(path)) return nullptr;
+  const std::vector<LoggedMapMatch> matches =
+      ParseMapMatchLog(ReadFileCapped(path, kMaxRunFileBytes), path.string());
+  std::map<std::int64_t, std::size_t> frame_of_stamp;
+  for (std::size_t i = 0; i < drive.frames.size(); ++i) frame_of_stamp[drive.frames[i].t_ns] = i;
+  struct ClassScore {
+    std::int64_t matches = 0, within = 0, other_true_class = 0;
+    std::vector<double> error_px;
+  };
+  std::array<ClassScore, kNumSemanticClasses + 1> by_class;  // the last: Void
+  std::optional<std::int64_t> loaded_t;
+  Image8 labels;
+  std::int64_t total = 0, within = 0, unscored = 0;
+  for (const LoggedMapMatch& m : matches) {
+    const auto frame = frame_of_stamp.find(m.t_ns);
+    const std::optional<Rigid3d> pose = PoseAt(truth, m.t_ns);
+    if (frame == frame_of_stamp.end() || !pose) {
+      throw InputError(path.string() + ": a match at t_ns " + std::to_string(m.t_ns) +
+                       " is at no frame of the drive with ground truth");
+    }
+    const Rigid3d cam_from_world = (*pose * drive.camera.body_from_cam).Inverse();
+    const std::optional<Eigen::Vector2d> px = drive.camera.camera.ProjectUnbounded(cam_from_world * m.p_in_world);
+    if (!px) {
+      ++unscored;  // behind the true camera
+      continue;
+    }
+    if (loaded_t != m.t_ns) {
+      labels = sim::ReadFrameLabels(drive, frame->second);
+      loaded_t = m.t_ns;
+    }
+    const double error = (*px - m.pixel).norm();
+    const int x = static_cast<int>(std::lround(m.pixel.x())), y = static_cast<int>(std::lround(m.pixel.y()));
+    const bool inside = x >= 0 && y >= 0 && x < labels.width && y < labels.height;
+    const std::optional<SemanticClass> true_class =
+        inside ? SemanticClassFromIndex(labels(x, y)) : std::nullopt;
+    const int k = m.landmark_class == SemanticClass::kVoid ? kNumSemanticClasses : LabelIndex(m.landmark_class);
+    ClassScore& s = by_class[static_cast<std::size_t>(k)];
+    ++s.matches;
+    ++total;
+    s.error_px.push_back(error);
+    if (error <= kTrueMatchPx) {
+      ++s.within;
+      ++within;
+    }
+    if (true_class && *true_class != m.landmark_class) ++s.other_true_class;
+  }
+  nlohmann::json per_class = nlohmann::json::object();
+  for (int k = 0; k <= kNumSemanticClasses; ++k) {
+    const ClassScore& s = by_class[static_cast<std::size_t>(k)];
+    if (s.matches == 0) continue;
+    const eval::ErrorStats e = eval::ComputeStats(s.error_px);
+    const std::string name(k < kNumSemanticClasses ? Name(kAllSemanticClasses[k]) : Name(SemanticClass::kVoid));
+    per_class[name] = {{"matches", s.matches},
+                       {"true", s.within},
+                       {"true_fraction", static_cast<double>(s.within) / static_cast<double>(s.matches)},
+                       {"median_error_px", e.median},
+                       {"p90_error_px", e.p90},
+                       {"on_other_true_class", s.other_true_class}};
+  }
+  return {{"matches", total},
+          {"true", within},
+          {"true_fraction", total > 0 ? nlohmann::json(static_cast<double>(within) / total) : nlohmann::json(nullptr)},
+          {"true_match_px", kTrueMatchPx},
+          {"unscored", unscored},
+          {"by_class", per_class}};
+}
+
 void RunEval(const EvalArgs& args, const Context& context) {
   context.RejectOverrides("eval");
   const std::filesystem::path run(args.run);
@@ -250,6 +330,7 @@ void RunEval(const EvalArgs& args, const Context& context) {
   out["final_error_m"] = final_error >= 0 ? nlohmann::json(final_error) : nlohmann::json(nullptr);
   out["gate"] = GateMetrics(run, drive);
   out["nees"] = NeesMetrics(run, estimate, truth);
+  out["map_matches"] = MapMatchMetrics(run, drive, truth);
   WriteFileAtomic(run / "metrics.json", out.dump(2) + "\n");
 
   if (args.json) {
@@ -281,6 +362,11 @@ void RunEval(const EvalArgs& args, const Context& context) {
             << num(out["gate"]["recall_decided"], "%.3f") << "), invalid rejected "
             << num(out["gate"]["invalid_rejection_rate"], "%.3f") << " ("
             << out["gate"]["scored"].get<std::int64_t>() << " tracks scored)\n";
+  if (out["map_matches"].is_object()) {
+    std::cout << "map     " << out["map_matches"]["matches"].get<std::int64_t>() << " matches, "
+              << num(out["map_matches"]["true_fraction"], "%.3f") << " within "
+              << num(out["map_matches"]["true_match_px"], "%.0f") << " px of the truth\n";
+  }
   if (out["nees"].is_object()) {
     std::cout << "NEES    position " << num(out["nees"]["position_mean"], "%.2f") << " (3), rotation "
               << num(out["nees"]["rotation_mean"], "%.2f") << " (3), pose "

@@ -183,6 +183,7 @@ void RunNavMap(const NavArgs& args, const Context& context) {
   WriteGateLog(run / "gate_log.csv", odometry.gate_log);
   WriteFileAtomic(run / "track_observations.csv", FormatTrackObservations(odometry.track_observations));
   WriteFileAtomic(run / "map_matches.csv", FormatMapMatches(result.keyframes));
+  WriteFileAtomic(run / "map_match_log.csv", FormatMapMatchLog(result.keyframes));
   // config.yaml holds the odometry part (what gate_log.csv's track gate ran with, as `semnav
   // eval` reads it); localization.yaml the whole effective configuration.
   WriteFileAtomic(run / "config.yaml", EffectiveConfigYaml(options.odometry));

@@ -105,4 +105,12 @@ std::vector<CsvRow> ParseCsv(std::string_view text, std::string_view source, cha
   return rows;
 }
 
+void ExpectCsvHeader(std::string_view text, std::string_view header, const std::string& source) {
+  std::string_view first = text.substr(0, text.find('\n'));
+  if (!first.empty() && first.back() == '\r') first.remove_suffix(1);
+  if (first != header) {
+    throw InputError(source + ":1: expected the header '" + std::string(header) + "'");
+  }
+}
+
 }  // namespace semnav

@@ -44,4 +44,8 @@ class CsvRow {
 /// The views point into `text`, which must outlive the rows.
 std::vector<CsvRow> ParseCsv(std::string_view text, std::string_view source, char separator = ',');
 
+/// Throws InputError "source:1: expected the header '<header>'" unless the first line of
+/// `text` (a trailing '\r' dropped) is exactly `header`.
+void ExpectCsvHeader(std::string_view text, std::string_view header, const std::string& source);
+
 }  // namespace semnav

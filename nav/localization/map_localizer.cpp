@@ -2,9 +2,13 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cstdio>
+#include <optional>
+#include <string>
 #include <cmath>
 #include <utility>
 
+#include "nav/core/csv.h"
 #include "nav/core/errors.h"
 #include "nav/core/time.h"
 #include "nav/semantic/gate.h"
@@ -110,6 +114,7 @@ void MapLocalizer::Impl::OnKeyframe(const KeyframeContext& context, KeyframeInpu
     input.map_observations.push_back(o);
   }
   if (!matched.matches.empty()) last_match_t_ns = context.frame.t_ns;
+  record.matches = std::move(matched.matches);
   record.matching_ms =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
   records.push_back(record);
@@ -172,6 +177,44 @@ LocalizationResult RunLocalization(const LocalizationOptions& options, const Cam
   MapLocalizer localizer(options, rig, gravity_in_world_m_s2, initial, std::move(map));
   for (const SensorEvent& e : events) localizer.AddEvent(e);
   return localizer.Result();
+}
+
+std::string FormatMapMatchLog(const std::vector<KeyframeMatchRecord>& keyframes) {
+  std::string text = "#t_ns,landmark_id,class,u_px,v_px,x_m,y_m,z_m,hamming,chi2\n";
+  char line[320];
+  for (const KeyframeMatchRecord& k : keyframes) {
+    for (const MapMatch& m : k.matches) {
+      std::snprintf(line, sizeof line, "%lld,%lld,%s,%.17g,%.17g,%.17g,%.17g,%.17g,%d,%.17g\n",
+                    static_cast<long long>(k.t_ns), static_cast<long long>(m.landmark_id),
+                    std::string(Name(m.landmark_class)).c_str(), m.pixel.x(), m.pixel.y(),
+                    m.p_in_world.x(), m.p_in_world.y(), m.p_in_world.z(), m.distance, m.chi2);
+      text += line;
+    }
+  }
+  return text;
+}
+
+std::vector<LoggedMapMatch> ParseMapMatchLog(std::string_view text, const std::string& source) {
+  constexpr std::string_view kHeader = "#t_ns,landmark_id,class,u_px,v_px,x_m,y_m,z_m,hamming,chi2";
+  ExpectCsvHeader(text, kHeader, source);
+  std::vector<LoggedMapMatch> rows;
+  for (const CsvRow& row : ParseCsv(text, source)) {
+    row.ExpectSize(10);
+    LoggedMapMatch m;
+    m.t_ns = row.Int(0);
+    m.landmark_id = row.Int(1);
+    const std::optional<SemanticClass> c = TryParseSemanticClass(row.Text(2));
+    if (!c) row.Fail(2, "unknown semantic class");
+    m.landmark_class = *c;
+    m.pixel = Eigen::Vector2d(row.Double(3), row.Double(4));
+    m.p_in_world = Eigen::Vector3d(row.Double(5), row.Double(6), row.Double(7));
+    const std::int64_t distance = row.Int(8);
+    if (distance < 0 || distance > 256) row.Fail(8, "Hamming distance outside [0, 256]");
+    m.distance = static_cast<int>(distance);
+    m.chi2 = row.Double(9);
+    rows.push_back(m);
+  }
+  return rows;
 }
 
 }  // namespace semnav

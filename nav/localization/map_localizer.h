@@ -25,6 +25,8 @@
 #include <cstdint>
 #include <memory>
 #include <optional>
+#include <string>
+#include <string_view>
 #include <vector>
 
 #include "nav/core/measurements.h"
@@ -44,6 +46,7 @@ struct KeyframeMatchRecord {
   double position_sigma_m = 0.0;     // modelled predicted-pose sigma used [m]
   double rotation_sigma_rad = 0.0;   // [rad]
   double matching_ms = 0.0;          // query + extraction + matching, wall clock [ms]
+  std::vector<MapMatch> matches;     // the accepted matches, as given to the smoother
 };
 
 /// A run of consecutive keyframes without map matches: from the last keyframe with matches
@@ -91,6 +94,26 @@ class MapLocalizer {
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };
+
+/// One accepted map match of a run, as <run>/map_match_log.csv holds it (for the evaluator,
+/// which projects the landmark into the true camera at t_ns).
+struct LoggedMapMatch {
+  std::int64_t t_ns = 0;
+  std::int64_t landmark_id = -1;
+  SemanticClass landmark_class = SemanticClass::kVoid;
+  Eigen::Vector2d pixel = Eigen::Vector2d::Zero();       // matched keypoint, distorted [px]
+  Eigen::Vector3d p_in_world = Eigen::Vector3d::Zero();  // the map landmark [m]
+  int distance = 0;                                      // Hamming [bits]
+  double chi2 = 0.0;                                     // at the predicted pose [-]
+};
+
+/// "#t_ns,landmark_id,class,u_px,v_px,x_m,y_m,z_m,hamming,chi2" and one row per match of
+/// every keyframe, in order (class by name; numbers round-trip).
+std::string FormatMapMatchLog(const std::vector<KeyframeMatchRecord>& keyframes);
+
+/// Parses FormatMapMatchLog's text; InputError "source:line: ..." on a bad header, row,
+/// class name or non-finite number.
+std::vector<LoggedMapMatch> ParseMapMatchLog(std::string_view text, const std::string& source);
 
 /// Runs over a whole event list (sorted with SortEvents first).
 LocalizationResult RunLocalization(const LocalizationOptions& options, const CameraRig& rig,

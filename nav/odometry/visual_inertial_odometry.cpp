@@ -443,12 +443,7 @@ std::string FormatTrackObservations(const std::vector<TrackObservationRecord>& r
 std::vector<TrackObservationRecord> ParseTrackObservations(std::string_view text,
                                                            const std::string& source) {
   constexpr std::string_view kHeader = "#track_id,frame_index,t_ns,u_px,v_px";
-  const std::size_t eol = text.find('\n');
-  std::string_view first = text.substr(0, eol);
-  if (!first.empty() && first.back() == '\r') first.remove_suffix(1);
-  if (first != kHeader) {
-    throw InputError(source + ":1: expected the header '" + std::string(kHeader) + "'");
-  }
+  ExpectCsvHeader(text, kHeader, source);
   std::vector<TrackObservationRecord> records;
   for (const CsvRow& row : ParseCsv(text, source)) {
     row.ExpectSize(5);

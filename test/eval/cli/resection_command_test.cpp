@@ -12,6 +12,7 @@
 #include <OpenImageIO/imageio.h>
 #include <nlohmann/json.hpp>
 
+#include "nav/core/file_io.h"
 #include "nav/mapping/map_writer.h"
 #include "nav/tracking/tracker_options.h"
 #include "sim/drive/drive_reader.h"
@@ -149,6 +150,44 @@ TEST_CASE("eval resection: frames resected against a map of the same drive find 
   INFO(noisy.err);
   REQUIRE(noisy.exit_code == 0);
   CHECK_THAT(noisy.out, Contains("without selection") && Contains("with selection"));
+}
+
+TEST_CASE("semnav eval: the map matches of a GPS-denied run are scored against the truth",
+          "[cli][localization]") {
+  const sim::Drive drive = sim::ReadDrive(Drive());
+  const auto dir = TempDir("eval_map_matches");
+  const auto map_path = dir / "map.sqlite";
+  WriteLandmarkMap(map_path, MapFromTruth(drive, {0, 10}));
+  const auto run = dir / "run";
+  ProcessResult r = RunCommand(SemnavExe() + " nav " + Drive().string() + " --map " +
+                               map_path.string() + " -o " + run.string() + " --gate off --quiet");
+  INFO(r.err);
+  REQUIRE(r.exit_code == 0);
+  r = RunCommand(SemnavExe() + " eval " + run.string() + " --json");
+  INFO(r.err);
+  REQUIRE(r.exit_code == 0);
+  const nlohmann::json m = nlohmann::json::parse(r.out)["map_matches"];
+  INFO(m.dump());
+  REQUIRE(m.is_object());
+  CHECK(m["matches"].get<int>() >= 20);
+  // A map made from the truth, matched near the truth: most matches are true ones (0.79
+  // measured; the rest are look-alike window corners of the repetitive facades inside the
+  // search window). A wrong camera or frame in the scoring gives almost none.
+  CHECK(m["true_fraction"].get<double>() >= 0.6);
+  std::int64_t per_class = 0;
+  for (const auto& [name, c] : m["by_class"].items()) per_class += c["matches"].get<std::int64_t>();
+  CHECK(per_class == m["matches"].get<std::int64_t>() - m["unscored"].get<std::int64_t>());
+
+  // A malformed log is bad input naming the file, and metrics.json is left as it was.
+  const std::string before = ReadFileCapped(run / "metrics.json", 1 << 24);
+  {
+    std::ofstream log(run / "map_match_log.csv", std::ios::app);
+    log << "1,2,Spaceship,1,2,3,4,5,6,7\n";
+  }
+  r = RunCommand(SemnavExe() + " eval " + run.string() + " --json");
+  CHECK(r.exit_code == 2);
+  CHECK_THAT(r.err, Contains("map_match_log.csv") && Contains("unknown semantic class"));
+  CHECK(ReadFileCapped(run / "metrics.json", 1 << 24) == before);
 }
 
 TEST_CASE("eval resection: bad input is one line and exit 2", "[cli][resection]") {
