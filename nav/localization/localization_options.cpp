@@ -42,17 +42,7 @@ void LocalizationOptions::Validate() const {
 }
 
 LocalizationOptions ReadLocalizationOptions(const ConfigDocument& doc) {
-  if (doc.root().IsMap()) {
-    const YAML::Node gate = doc.root()["gate"];
-    if (gate.IsDefined() && !gate.IsNull()) ReadGateOptions(doc, gate, "gate");
-    const YAML::Node odometry = doc.root()["odometry"];
-    if (odometry.IsDefined() && odometry.IsMap()) {
-      const YAML::Node track_gate = odometry["gate"];
-      if (track_gate.IsDefined() && !track_gate.IsNull()) {
-        ReadGateOptions(doc, track_gate, "odometry.gate");
-      }
-    }
-  }
+  CheckGateNodes(doc, {"gate", "odometry.gate"});
   return ReadOptions<LocalizationOptions>(doc);
 }
 

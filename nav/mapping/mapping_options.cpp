@@ -26,16 +26,7 @@ void MappingOptions::Validate() const {
 }
 
 MappingOptions ReadMappingOptions(const ConfigDocument& doc) {
-  // Gate class names first, so a typo is reported with its file and line.
-  if (doc.root().IsMap()) {
-    const YAML::Node selection_gate = doc.root()["gate"];
-    if (selection_gate.IsDefined() && !selection_gate.IsNull()) ReadGateOptions(doc, selection_gate, "gate");
-    const YAML::Node odometry = doc.root()["odometry"];
-    if (odometry.IsDefined() && odometry.IsMap()) {
-      const YAML::Node gate = odometry["gate"];
-      if (gate.IsDefined() && !gate.IsNull()) ReadGateOptions(doc, gate, "odometry.gate");
-    }
-  }
+  CheckGateNodes(doc, {"gate", "odometry.gate"});
   return ReadOptions<MappingOptions>(doc);
 }
 

@@ -19,9 +19,7 @@ void OdometryOptions::Validate() const {
 }
 
 OdometryOptions ReadOdometryOptions(const ConfigDocument& doc) {
-  // Class names first, so a typo is reported with its file and line rather than by Validate.
-  const YAML::Node gate_node = doc.root().IsMap() ? doc.root()["gate"] : YAML::Node();
-  if (gate_node.IsDefined() && !gate_node.IsNull()) ReadGateOptions(doc, gate_node, "gate");
+  CheckGateNodes(doc, {"gate"});
   return ReadOptions<OdometryOptions>(doc);
 }
 

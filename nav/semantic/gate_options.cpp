@@ -1,5 +1,6 @@
 #include "nav/semantic/gate_options.h"
 
+#include <algorithm>
 #include <optional>
 
 #include "nav/core/errors.h"
@@ -110,6 +111,26 @@ GateOptions ReadGateOptions(const ConfigDocument& doc, const YAML::Node& node,
     throw InputError(doc.source() + ": " + e.what());
   }
   return options;
+}
+
+void CheckGateNodes(const ConfigDocument& doc, std::initializer_list<std::string_view> key_paths) {
+  for (const std::string_view path : key_paths) {
+    // Node::reset rebinds (operator= would assign into the document); a missing key gives an
+    // undefined node, which reset refuses, so the walk stops there.
+    YAML::Node node;
+    node.reset(doc.root());
+    bool found = true;
+    for (std::size_t start = 0; found && start <= path.size();) {
+      const std::size_t dot = std::min(path.find('.', start), path.size());
+      const YAML::Node& parent = node;
+      const YAML::Node child =
+          parent.IsDefined() && parent.IsMap() ? parent[std::string(path.substr(start, dot - start))] : YAML::Node();
+      found = child.IsDefined() && !child.IsNull();
+      if (found) node.reset(child);
+      start = dot + 1;
+    }
+    if (found) ReadGateOptions(doc, node, std::string(path));
+  }
 }
 
 GateOptions ReadGateOptions(const ConfigDocument& doc) {

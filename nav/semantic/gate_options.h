@@ -22,8 +22,10 @@
 
 #include <array>
 #include <filesystem>
+#include <initializer_list>
 #include <span>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "nav/core/config.h"
@@ -135,6 +137,11 @@ GateOptions PaperGateOptions(GatePerspective perspective);
 /// (unknown keys, bounds) and Validate(). Throws InputError.
 GateOptions ReadGateOptions(const ConfigDocument& doc, const YAML::Node& node,
                             const std::string& key_path);
+
+/// ReadGateOptions of every gate node a document has at one of `key_paths` (dotted from the
+/// root, e.g. "odometry.gate"; absent or null nodes are skipped), so that a command's config
+/// reports an unknown class name with file and line before its Map pattern runs.
+void CheckGateNodes(const ConfigDocument& doc, std::initializer_list<std::string_view> key_paths);
 
 /// ReadGateOptions of a whole document.
 GateOptions ReadGateOptions(const ConfigDocument& doc);
