@@ -224,7 +224,8 @@ struct Candidate {
   std::int64_t track_id = 0;
   std::vector<LandmarkObs> observations;  // by keyframe index
   std::array<double, 3> p{};
-  bool active = true;  // in the problem
+  LabelHistogram labels;  // the track's final label counts (forward pass's gate log)
+  bool active = true;     // in the problem
 };
 
 ceres::LossFunction* MakeLoss(RobustLoss loss, double scale) {
@@ -438,9 +439,8 @@ MapBuildResult BuildLandmarkMap(const MapBuildInput& input, const MappingOptions
     if (c.observations.size() < 2) continue;
     ++result.selection.candidates;
     const auto counts = final_counts.find(id);
-    const LabelHistogram histogram =
-        counts != final_counts.end() ? counts->second : LabelHistogram{};
-    if (!track_gate.Decide(histogram).Usable()) {
+    if (counts != final_counts.end()) c.labels = counts->second;
+    if (!track_gate.Decide(c.labels).Usable()) {
       ++result.selection.tracking_gate_rejected;
       continue;
     }
@@ -636,9 +636,7 @@ MapBuildResult BuildLandmarkMap(const MapBuildInput& input, const MappingOptions
       ++result.selection.too_few_keyframes;
       continue;
     }
-    const auto counts = final_counts.find(c.track_id);
-    const LabelHistogram histogram = counts != final_counts.end() ? counts->second : LabelHistogram{};
-    if (!map_gate.Decide(histogram).Usable()) {
+    if (!map_gate.Decide(c.labels).Usable()) {
       ++result.selection.gate_rejected;
       continue;
     }
@@ -702,7 +700,7 @@ MapBuildResult BuildLandmarkMap(const MapBuildInput& input, const MappingOptions
       Eigen::Matrix3d cov = inverse.selfadjointView<Eigen::Upper>();
       if (cov.allFinite()) l.covariance_m2 = cov;
     }
-    l.label_counts = histogram;
+    l.label_counts = c.labels;
     l.semantic_class = ModeOf(l.label_counts);
     int track_length = 0;
     for (const LandmarkObs& o : c.observations) track_length = std::max(track_length, o.record->track_length);

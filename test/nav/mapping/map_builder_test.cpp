@@ -164,6 +164,14 @@ TEST_CASE("BuildLandmarkMap: the mode gate keeps rejected classes out; off keeps
   CHECK(mode.selection.tracking_gate_rejected > 0);
   CHECK(mode.selection.gate_rejected > 0);
   CHECK(mode.refinement.num_landmarks > mode.num_landmarks);
+  // Refining with the mapping class sets as well (one gate for both, as before aa0f9bf)
+  // leaves the Road tracks out of the refinement: it holds fewer landmarks.
+  MappingOptions one_gate = TestOptions(GatePolicy::kMode);
+  one_gate.odometry.gate = one_gate.gate;
+  const MapBuildResult single = BuildLandmarkMap(InputOf(Drive()), one_gate);
+  INFO("one gate: " << single.message);
+  CHECK(single.selection.tracking_gate_rejected > mode.selection.tracking_gate_rejected);
+  CHECK(single.refinement.num_landmarks < mode.refinement.num_landmarks);
   // Every selected landmark meets the selection limits.
   CHECK(mode.mean_reprojection_error_px <= TestOptions(GatePolicy::kMode).selection.max_mean_reprojection_error_px);
 }
