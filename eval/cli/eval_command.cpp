@@ -12,8 +12,8 @@
 //    void ground truth are not scored (counted).
 //  - Map matches of a GPS-denied run (RUN/map_match_log.csv): each matched landmark projected
 //    into the true camera at the keyframe; per map class the matches, those within
-//    kTrueMatchPx of the keypoint ("true"), the median and p90 of that error, and the matches
-//    whose keypoint's ground-truth class (labels0) is another class. Absent for odometry runs.
+//    kTrueMatchPx of the keypoint ("true"), the median and p90 of that error, and the
+//    ground-truth classes (labels0) under the keypoints. Absent for odometry runs.
 // Prints a table, or with --json exactly one JSON object; writes RUN/metrics.json (the same
 // object) atomically. `eval` also hosts subcommands (`eval seg`, added elsewhere): the RUN
 // positional is then not used.
@@ -81,6 +81,36 @@ nlohmann::json RelativeError(const Trajectory& estimate, const Trajectory& truth
           {"rotation_deg", StatsJson(eval::ComputeStats(rot))}};
 }
 
+// Ground-truth class indices (labels0) at pixels of the drive's frames, by frame stamp. The
+// last decoded label image is kept, so callers that go through the stamps in order decode
+// each image once.
+class TrueLabels {
+ public:
+  explicit TrueLabels(const sim::Drive& drive) : drive_(drive) {
+    for (std::size_t i = 0; i < drive.frames.size(); ++i) frame_of_stamp_[drive.frames[i].t_ns] = i;
+  }
+
+  bool HasFrame(std::int64_t t_ns) const { return frame_of_stamp_.count(t_ns) > 0; }
+
+  /// The label index at the rounded pixel of frame t_ns (HasFrame); nullopt outside the image.
+  std::optional<int> At(std::int64_t t_ns, const Eigen::Vector2d& pixel) {
+    if (loaded_t_ != t_ns) {
+      labels_ = sim::ReadFrameLabels(drive_, frame_of_stamp_.at(t_ns));
+      loaded_t_ = t_ns;
+    }
+    const int x = static_cast<int>(std::lround(pixel.x()));
+    const int y = static_cast<int>(std::lround(pixel.y()));
+    if (x < 0 || y < 0 || x >= labels_.width || y >= labels_.height) return std::nullopt;
+    return labels_(x, y);
+  }
+
+ private:
+  const sim::Drive& drive_;
+  std::map<std::int64_t, std::size_t> frame_of_stamp_;
+  std::optional<std::int64_t> loaded_t_;
+  Image8 labels_;
+};
+
 nlohmann::json GateMetrics(const std::filesystem::path& run, const sim::Drive& drive) {
   const std::vector<GateLogRow> rows = ReadGateLog(run / "gate_log.csv");
   const std::filesystem::path obs_path = run / "track_observations.csv";
@@ -90,29 +120,18 @@ nlohmann::json GateMetrics(const std::filesystem::path& run, const sim::Drive& d
       ReadOdometryOptions(ConfigDocument::FromFile(run / "config.yaml"));
   const std::array<bool, kNumSemanticClasses> valid = options.gate.ValidMask();
 
-  std::map<std::int64_t, std::size_t> frame_of_stamp;
-  for (std::size_t i = 0; i < drive.frames.size(); ++i) frame_of_stamp[drive.frames[i].t_ns] = i;
   // True label counts per track from the ground truth at its recorded pixels (records are
   // sorted by frame, so each label image is decoded once).
+  TrueLabels true_labels(drive);
   std::map<std::uint64_t, std::array<int, kNumSemanticClasses>> true_counts;
-  std::optional<std::int64_t> loaded_t;
-  Image8 labels;
   for (const TrackObservationRecord& r : records) {
-    const auto it = frame_of_stamp.find(r.t_ns);
-    if (it == frame_of_stamp.end()) {
+    if (!true_labels.HasFrame(r.t_ns)) {
       throw InputError(obs_path.string() + ": observation at t_ns " + std::to_string(r.t_ns) +
                        " matches no frame of the drive");
     }
-    if (loaded_t != r.t_ns) {
-      labels = sim::ReadFrameLabels(drive, it->second);
-      loaded_t = r.t_ns;
-    }
-    const int x = static_cast<int>(std::lround(r.pixel.x()));
-    const int y = static_cast<int>(std::lround(r.pixel.y()));
     auto& counts = true_counts[r.track_id];
-    if (x < 0 || y < 0 || x >= labels.width || y >= labels.height) continue;
-    const int label = labels(x, y);
-    if (label < kNumSemanticClasses) ++counts[label];
+    const std::optional<int> label = true_labels.At(r.t_ns, r.pixel);
+    if (label && *label < kNumSemanticClasses) ++counts[*label];
   }
   std::int64_t tp = 0, fp = 0, fn = 0, tn = 0, unscored = 0, fn_undecided = 0;
   std::array<std::array<std::int64_t, 3>, kNumSemanticClasses> by_class{};  // accept, reject, undecided
@@ -209,20 +228,23 @@ nlohmann::json MapMatchMetrics(const std::filesystem::path& run, const sim::Driv
   if (!std::filesystem::exists(path)) return nullptr;
   const std::vector<LoggedMapMatch> matches =
       ParseMapMatchLog(ReadFileCapped(path, kMaxRunFileBytes), path.string());
-  std::map<std::int64_t, std::size_t> frame_of_stamp;
-  for (std::size_t i = 0; i < drive.frames.size(); ++i) frame_of_stamp[drive.frames[i].t_ns] = i;
+  TrueLabels true_labels(drive);
   struct ClassScore {
-    std::int64_t matches = 0, within = 0, other_true_class = 0;
+    std::int64_t matches = 0, within = 0;
+    std::array<std::int64_t, kNumSemanticClasses + 1> true_class{};  // the last: Void or outside
     std::vector<double> error_px;
   };
   std::array<ClassScore, kNumSemanticClasses + 1> by_class;  // the last: Void
-  std::optional<std::int64_t> loaded_t;
-  Image8 labels;
   std::int64_t total = 0, within = 0, unscored = 0;
+  const auto index_of = [](SemanticClass c) {
+    return c == SemanticClass::kVoid ? kNumSemanticClasses : LabelIndex(c);
+  };
+  const auto name_of = [](int k) {
+    return std::string(k < kNumSemanticClasses ? Name(kAllSemanticClasses[k]) : Name(SemanticClass::kVoid));
+  };
   for (const LoggedMapMatch& m : matches) {
-    const auto frame = frame_of_stamp.find(m.t_ns);
     const std::optional<Rigid3d> pose = PoseAt(truth, m.t_ns);
-    if (frame == frame_of_stamp.end() || !pose) {
+    if (!true_labels.HasFrame(m.t_ns) || !pose) {
       throw InputError(path.string() + ": a match at t_ns " + std::to_string(m.t_ns) +
                        " is at no frame of the drive with ground truth");
     }
@@ -232,17 +254,9 @@ nlohmann::json MapMatchMetrics(const std::filesystem::path& run, const sim::Driv
       ++unscored;  // behind the true camera
       continue;
     }
-    if (loaded_t != m.t_ns) {
-      labels = sim::ReadFrameLabels(drive, frame->second);
-      loaded_t = m.t_ns;
-    }
     const double error = (*px - m.pixel).norm();
-    const int x = static_cast<int>(std::lround(m.pixel.x())), y = static_cast<int>(std::lround(m.pixel.y()));
-    const bool inside = x >= 0 && y >= 0 && x < labels.width && y < labels.height;
-    const std::optional<SemanticClass> true_class =
-        inside ? SemanticClassFromIndex(labels(x, y)) : std::nullopt;
-    const int k = m.landmark_class == SemanticClass::kVoid ? kNumSemanticClasses : LabelIndex(m.landmark_class);
-    ClassScore& s = by_class[static_cast<std::size_t>(k)];
+    const std::optional<int> label = true_labels.At(m.t_ns, m.pixel);
+    ClassScore& s = by_class[static_cast<std::size_t>(index_of(m.landmark_class))];
     ++s.matches;
     ++total;
     s.error_px.push_back(error);
@@ -250,20 +264,23 @@ nlohmann::json MapMatchMetrics(const std::filesystem::path& run, const sim::Driv
       ++s.within;
       ++within;
     }
-    if (true_class && *true_class != m.landmark_class) ++s.other_true_class;
+    ++s.true_class[static_cast<std::size_t>(label && *label < kNumSemanticClasses ? *label : kNumSemanticClasses)];
   }
   nlohmann::json per_class = nlohmann::json::object();
   for (int k = 0; k <= kNumSemanticClasses; ++k) {
     const ClassScore& s = by_class[static_cast<std::size_t>(k)];
     if (s.matches == 0) continue;
     const eval::ErrorStats e = eval::ComputeStats(s.error_px);
-    const std::string name(k < kNumSemanticClasses ? Name(kAllSemanticClasses[k]) : Name(SemanticClass::kVoid));
-    per_class[name] = {{"matches", s.matches},
+    nlohmann::json true_classes = nlohmann::json::object();
+    for (int t = 0; t <= kNumSemanticClasses; ++t) {
+      if (s.true_class[static_cast<std::size_t>(t)] > 0) true_classes[name_of(t)] = s.true_class[static_cast<std::size_t>(t)];
+    }
+    per_class[name_of(k)] = {{"matches", s.matches},
                        {"true", s.within},
                        {"true_fraction", static_cast<double>(s.within) / static_cast<double>(s.matches)},
                        {"median_error_px", e.median},
                        {"p90_error_px", e.p90},
-                       {"on_other_true_class", s.other_true_class}};
+                       {"true_classes", true_classes}};
   }
   return {{"matches", total},
           {"true", within},
