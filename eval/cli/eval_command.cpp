@@ -1,7 +1,8 @@
 // `semnav eval RUN [--json]`: trajectory accuracy of a nav run against its drive's ground
 // truth and the gate's precision/recall against the true landmark classes.
 //  - RUN/summary.json names the drive; RUN/trajectory.tum is the estimate.
-//  - ATE without alignment and SE(3)-aligned (Umeyama), rmse/median/p90 (eval/metrics);
+//  - ATE without alignment and SE(3)-aligned (Umeyama), rmse/median/p90 (eval/metrics); the
+//    unaligned error per true body axis (ate_axes_m: forward, left, up; rmse and mean);
 //    RPE over 1 s pose pairs (|t(E)| and angle(E), E = (P_i^-1 P_j)^-1 (G_i^-1 G_j));
 //    KITTI drift over 100..800 m segments; final location error.
 //  - Gate: the true class of a track is the mode of the ground-truth labels (labels0) at its
@@ -13,7 +14,8 @@
 //  - Map matches of a GPS-denied run (RUN/map_match_log.csv): each matched landmark projected
 //    into the true camera at the keyframe; per map class the matches, those within
 //    kTrueMatchPx of the keypoint ("true"), the median and p90 of that error, and the
-//    ground-truth classes (labels0) under the keypoints. Absent for odometry runs.
+//    ground-truth classes (labels0) under the keypoints; the share of true matches among those
+//    the smoother kept and among those it removed after a solve. Absent for odometry runs.
 // Prints a table, or with --json exactly one JSON object; writes RUN/metrics.json (the same
 // object) atomically. `eval` also hosts subcommands (`eval seg`, added elsewhere): the RUN
 // positional is then not used.
@@ -111,6 +113,11 @@ class TrueLabels {
   Image8 labels_;
 };
 
+// part / whole, null when whole is 0.
+nlohmann::json Fraction(std::int64_t part, std::int64_t whole) {
+  return whole > 0 ? nlohmann::json(static_cast<double>(part) / static_cast<double>(whole)) : nlohmann::json(nullptr);
+}
+
 nlohmann::json GateMetrics(const std::filesystem::path& run, const sim::Drive& drive) {
   const std::vector<GateLogRow> rows = ReadGateLog(run / "gate_log.csv");
   const std::filesystem::path obs_path = run / "track_observations.csv";
@@ -157,10 +164,6 @@ nlohmann::json GateMetrics(const std::filesystem::path& run, const sim::Drive& d
     by_class[best][static_cast<int>(row.verdict.decision == GateDecision::kAccept ? 0
                                     : row.verdict.decision == GateDecision::kReject ? 1 : 2)]++;
   }
-  const auto ratio = [](std::int64_t a, std::int64_t b) {
-    return b > 0 ? nlohmann::json(static_cast<double>(a) / static_cast<double>(b))
-                 : nlohmann::json(nullptr);
-  };
   nlohmann::json per_class = nlohmann::json::object();
   for (int c = 0; c < kNumSemanticClasses; ++c) {
     const auto& n = by_class[c];
@@ -171,11 +174,11 @@ nlohmann::json GateMetrics(const std::filesystem::path& run, const sim::Drive& d
   return {{"tracks", rows.size()},       {"scored", tp + fp + fn + tn},
           {"unscored", unscored},        {"true_positive", tp},
           {"false_positive", fp},        {"false_negative", fn},
-          {"true_negative", tn},         {"precision", ratio(tp, tp + fp)},
-          {"recall", ratio(tp, tp + fn)},
-          {"recall_decided", ratio(tp, tp + fn - fn_undecided)},
+          {"true_negative", tn},         {"precision", Fraction(tp, tp + fp)},
+          {"recall", Fraction(tp, tp + fn)},
+          {"recall_decided", Fraction(tp, tp + fn - fn_undecided)},
           {"false_negative_undecided", fn_undecided},
-          {"invalid_rejection_rate", ratio(tn, tn + fp)},
+          {"invalid_rejection_rate", Fraction(tn, tn + fp)},
           {"by_true_class", per_class}};
 }
 
@@ -230,12 +233,12 @@ nlohmann::json MapMatchMetrics(const std::filesystem::path& run, const sim::Driv
       ParseMapMatchLog(ReadFileCapped(path, kMaxRunFileBytes), path.string());
   TrueLabels true_labels(drive);
   struct ClassScore {
-    std::int64_t matches = 0, within = 0;
+    std::int64_t matches = 0, within = 0, kept = 0, kept_within = 0;
     std::array<std::int64_t, kNumSemanticClasses + 1> true_class{};  // the last: Void or outside
     std::vector<double> error_px;
   };
   std::array<ClassScore, kNumSemanticClasses + 1> by_class;  // the last: Void
-  std::int64_t total = 0, within = 0, unscored = 0;
+  std::int64_t total = 0, within = 0, kept = 0, kept_within = 0, unscored = 0;
   const auto index_of = [](SemanticClass c) {
     return c == SemanticClass::kVoid ? kNumSemanticClasses : LabelIndex(c);
   };
@@ -260,10 +263,13 @@ nlohmann::json MapMatchMetrics(const std::filesystem::path& run, const sim::Driv
     ++s.matches;
     ++total;
     s.error_px.push_back(error);
-    if (error <= kTrueMatchPx) {
-      ++s.within;
-      ++within;
-    }
+    const bool is_true = error <= kTrueMatchPx;
+    s.within += is_true;
+    within += is_true;
+    s.kept += m.kept;
+    kept += m.kept;
+    s.kept_within += m.kept && is_true;
+    kept_within += m.kept && is_true;
     ++s.true_class[static_cast<std::size_t>(label && *label < kNumSemanticClasses ? *label : kNumSemanticClasses)];
   }
   nlohmann::json per_class = nlohmann::json::object();
@@ -277,14 +283,20 @@ nlohmann::json MapMatchMetrics(const std::filesystem::path& run, const sim::Driv
     }
     per_class[name_of(k)] = {{"matches", s.matches},
                        {"true", s.within},
-                       {"true_fraction", static_cast<double>(s.within) / static_cast<double>(s.matches)},
+                       {"true_fraction", Fraction(s.within, s.matches)},
+                       {"kept", s.kept},
+                       {"kept_true_fraction", Fraction(s.kept_within, s.kept)},
+                       {"removed_true_fraction", Fraction(s.within - s.kept_within, s.matches - s.kept)},
                        {"median_error_px", e.median},
                        {"p90_error_px", e.p90},
                        {"true_classes", true_classes}};
   }
   return {{"matches", total},
           {"true", within},
-          {"true_fraction", total > 0 ? nlohmann::json(static_cast<double>(within) / total) : nlohmann::json(nullptr)},
+          {"true_fraction", Fraction(within, total)},
+          {"kept", kept},
+          {"kept_true_fraction", Fraction(kept_within, kept)},
+          {"removed_true_fraction", Fraction(within - kept_within, total - kept)},
           {"true_match_px", kTrueMatchPx},
           {"unscored", unscored},
           {"by_class", per_class}};
@@ -337,6 +349,12 @@ void RunEval(const EvalArgs& args, const Context& context) {
   out["ate"] = {{"translation_m", StatsJson(ate.translation_m)},
                 {"rotation_deg", StatsJson(ate.rotation_deg)},
                 {"unmatched", ate.unmatched}};
+  const eval::AxisErrors axes = eval::ComputeAxisErrors(ate.errors_in_body_m);
+  out["ate_axes_m"] = nlohmann::json::object();
+  for (int k = 0; k < 3; ++k) {
+    out["ate_axes_m"][std::array{"forward", "left", "up"}[static_cast<std::size_t>(k)]] = {
+        {"rmse", axes.rmse[k]}, {"mean", axes.mean[k]}};
+  }
   out["ate_aligned"] = {{"translation_m", StatsJson(ate_aligned.translation_m)},
                         {"rotation_deg", StatsJson(ate_aligned.rotation_deg)}};
   out["rpe"] = RelativeError(estimate, truth, 1.0);
@@ -366,6 +384,12 @@ void RunEval(const EvalArgs& args, const Context& context) {
             << "path    " << num(out["path_length_m"], "%.1f") << " m, " << estimate.size() << " poses\n"
             << "ATE     rmse " << num(out["ate_rmse_m"], "%.3f") << " m, median "
             << num(out["ate_median_m"], "%.3f") << " m, p90 " << num(out["ate_p90_m"], "%.3f") << " m\n"
+            << "ATE     forward / left / up rmse " << num(out["ate_axes_m"]["forward"]["rmse"], "%.3f")
+            << " / " << num(out["ate_axes_m"]["left"]["rmse"], "%.3f") << " / "
+            << num(out["ate_axes_m"]["up"]["rmse"], "%.3f") << " m (mean "
+            << num(out["ate_axes_m"]["forward"]["mean"], "%+.3f") << " / "
+            << num(out["ate_axes_m"]["left"]["mean"], "%+.3f") << " / "
+            << num(out["ate_axes_m"]["up"]["mean"], "%+.3f") << ")\n"
             << "ATE se3 rmse " << num(out["ate_aligned_rmse_m"], "%.3f") << " m, median "
             << num(out["ate_aligned_median_m"], "%.3f") << " m, p90 "
             << num(out["ate_aligned_p90_m"], "%.3f") << " m\n"
@@ -382,7 +406,10 @@ void RunEval(const EvalArgs& args, const Context& context) {
   if (out["map_matches"].is_object()) {
     std::cout << "map     " << out["map_matches"]["matches"].get<std::int64_t>() << " matches, "
               << num(out["map_matches"]["true_fraction"], "%.3f") << " within "
-              << num(out["map_matches"]["true_match_px"], "%.0f") << " px of the truth\n";
+              << num(out["map_matches"]["true_match_px"], "%.0f") << " px of the truth; "
+              << out["map_matches"]["kept"].get<std::int64_t>() << " kept by the smoother ("
+              << num(out["map_matches"]["kept_true_fraction"], "%.3f") << " true), removed "
+              << num(out["map_matches"]["removed_true_fraction"], "%.3f") << " true\n";
   }
   if (out["nees"].is_object()) {
     std::cout << "NEES    position " << num(out["nees"]["position_mean"], "%.2f") << " (3), rotation "

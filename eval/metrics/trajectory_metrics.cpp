@@ -104,12 +104,27 @@ AbsoluteError ComputeAbsoluteError(const Trajectory& estimate, const Trajectory&
   std::vector<double> rotation_errors;
   for (std::size_t i = 0; i < est.size(); ++i) {
     const Rigid3d aligned = out.alignment.target_from_source * est[i];
-    out.errors_m.push_back((aligned.translation - gt[i].translation).norm());
+    const Eigen::Vector3d error = aligned.translation - gt[i].translation;
+    out.errors_m.push_back(error.norm());
+    out.errors_in_body_m.push_back(gt[i].rotation.conjugate() * error);
     rotation_errors.push_back(AngularDistance(aligned.rotation, gt[i].rotation) * 180.0 / M_PI);
   }
   out.distance_m = truth_distance;
   out.translation_m = ComputeStats(out.errors_m);
   out.rotation_deg = ComputeStats(rotation_errors);
+  return out;
+}
+
+AxisErrors ComputeAxisErrors(const std::vector<Eigen::Vector3d>& errors_in_body_m) {
+  AxisErrors out;
+  if (errors_in_body_m.empty()) return out;
+  for (const Eigen::Vector3d& e : errors_in_body_m) {
+    out.rmse += e.cwiseAbs2();
+    out.mean += e;
+  }
+  const double n = static_cast<double>(errors_in_body_m.size());
+  out.rmse = (out.rmse / n).cwiseSqrt();
+  out.mean /= n;
   return out;
 }
 

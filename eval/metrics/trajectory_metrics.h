@@ -8,6 +8,7 @@
 //   starting every 10 poses; E = (P_first^-1 P_last)^-1 (G_first^-1 G_last); translational
 //   error |t(E)| / length, rotational angle(E) / length; all segments pooled and averaged;
 //   reported in percent and deg/m. No alignment.
+// - The ATE vectors in the true body frame: along-track, cross-track and vertical error.
 // - RPE over a fixed number of poses, final location error, path length.
 
 #include <cstdint>
@@ -46,6 +47,9 @@ struct AbsoluteError {
   ErrorStats translation_m;
   ErrorStats rotation_deg;
   std::vector<double> errors_m;      // per matched pose, in estimate order
+  // The same errors as vectors (estimate minus truth) in the true body frame: x forward
+  // (along-track), y left (cross-track), z up [m].
+  std::vector<Eigen::Vector3d> errors_in_body_m;
   std::vector<double> distance_m;    // ground-truth path length at each matched pose
   std::vector<std::int64_t> t_ns;    // stamps of matched poses
   Alignment alignment;               // applied to the estimate (identity for kNone)
@@ -53,6 +57,14 @@ struct AbsoluteError {
 };
 AbsoluteError ComputeAbsoluteError(const Trajectory& estimate, const Trajectory& truth,
                                    AlignMode mode);
+
+/// Per body axis (forward, left, up) the RMS and the mean of AbsoluteError::errors_in_body_m
+/// [m]; zero when there are none.
+struct AxisErrors {
+  Eigen::Vector3d rmse = Eigen::Vector3d::Zero();
+  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+};
+AxisErrors ComputeAxisErrors(const std::vector<Eigen::Vector3d>& errors_in_body_m);
 
 /// KITTI-style drift (see above).
 struct DriftResult {

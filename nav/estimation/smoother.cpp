@@ -465,11 +465,10 @@ int SlidingWindowSmoother::RemoveOutliers() {
   return removed;
 }
 
-int SlidingWindowSmoother::RemoveMapOutliers() {
-  int removed = 0;
+std::vector<MapObservationRef> SlidingWindowSmoother::RemoveMapOutliers() {
+  std::vector<MapObservationRef> removed;
   for (const auto& kf : keyframes_) {
     auto& list = kf->map_observations;
-    const std::size_t before = list.size();
     list.erase(std::remove_if(list.begin(), list.end(),
                               [&](const Keyframe::MapObservation& m) {
                                 const MapLandmarkFactor factor(m.xy, m.p_in_world,
@@ -477,11 +476,12 @@ int SlidingWindowSmoother::RemoveMapOutliers() {
                                                                rig_.body_from_cam,
                                                                rig_.camera.fx, rig_.camera.fy);
                                 Eigen::Vector2d r;
-                                if (!factor(kf->pose.data(), r.data())) return true;
-                                return !(r.squaredNorm() <= kf->map_outlier_chi2);
+                                const bool outlier = !factor(kf->pose.data(), r.data()) ||
+                                                     !(r.squaredNorm() <= kf->map_outlier_chi2);
+                                if (outlier) removed.push_back({kf->t_ns, m.map_id});
+                                return outlier;
                               }),
                list.end());
-    removed += static_cast<int>(before - list.size());
   }
   return removed;
 }
@@ -783,7 +783,7 @@ SmootherStepSummary SlidingWindowSmoother::AddKeyframe(const KeyframeInput& inpu
   summary.num_new_landmarks = TriangulateNewLandmarks();
   Solve(summary);
   summary.num_rejected_observations = RemoveOutliers();
-  summary.num_map_observations_rejected = RemoveMapOutliers();
+  summary.rejected_map_observations = RemoveMapOutliers();
   if (static_cast<int>(keyframes_.size()) > options_.window_size) {
     summary.num_map_observations_marginalized =
         static_cast<int>(keyframes_.front()->map_observations.size());

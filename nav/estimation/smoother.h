@@ -76,6 +76,14 @@ struct MapLandmarkObservation {
   Eigen::Matrix3d landmark_cov_m2 = Eigen::Matrix3d::Zero();
 };
 
+/// A map-landmark observation the smoother removed: the keyframe's stamp and the map id.
+struct MapObservationRef {
+  std::int64_t t_ns = 0;
+  std::int64_t map_id = -1;
+  bool operator==(const MapObservationRef&) const = default;
+  auto operator<=>(const MapObservationRef&) const = default;
+};
+
 /// Everything that arrives with one keyframe: its time, the IMU samples since the previous
 /// keyframe (up to and including t_ns; older or repeated stamps are dropped and counted), its
 /// landmark observations, GPS fixes taken within gps_max_time_offset_s of t_ns, and
@@ -128,7 +136,9 @@ struct SmootherStepSummary {
   int num_map_observations_used = 0;      // map-landmark factors in this step (whole window)
   int num_map_observations_new = 0;       // of the new keyframe's input, accepted [-]
   int num_map_observations_dropped = 0;   // could not be undistorted, bad values [-]
-  int num_map_observations_rejected = 0;  // removed by the chi-square check after the solve
+  // Removed by the chi-square check after the solve (any keyframe of the window), in window
+  // and input order.
+  std::vector<MapObservationRef> rejected_map_observations;
   int num_map_observations_marginalized = 0;  // folded into the prior with the oldest keyframe
   int num_wheel_used = 0;     // wheel-speed factors in this step's optimization (whole window)
   int num_wheel_dropped = 0;  // of the new keyframe's input: not finite, or wheel speed disabled
@@ -203,7 +213,7 @@ class SlidingWindowSmoother {
                                        SmootherStepSummary& summary);
   int AddObservations(const std::vector<LandmarkObservation>& observations, Keyframe& kf);
   int AddMapObservations(const KeyframeInput& input, Keyframe& kf);
-  int RemoveMapOutliers();
+  std::vector<MapObservationRef> RemoveMapOutliers();
   PreintegratedImu Integrate(const std::vector<ImuSegment>& segments, const Eigen::Vector3d& bg,
                              const Eigen::Vector3d& ba) const;
   void RepropagateIfNeeded();

@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cstdio>
 #include <optional>
+#include <set>
 #include <string>
 #include <cmath>
 #include <utility>
@@ -16,6 +17,9 @@
 
 namespace semnav {
 namespace {
+
+constexpr std::string_view kMapMatchLogHeader =
+    "#t_ns,landmark_id,class,u_px,v_px,x_m,y_m,z_m,hamming,chi2,kept";
 
 std::unique_ptr<MapSource> NotNull(std::unique_ptr<MapSource> map) {
   SEMNAV_CHECK(map != nullptr);
@@ -139,6 +143,11 @@ LocalizationResult MapLocalizer::Result() const {
   LocalizationResult r;
   r.odometry = m.vio.Result();
   r.keyframes = m.records;
+  const std::set<MapObservationRef> rejected(r.odometry.rejected_map_observations.begin(),
+                                             r.odometry.rejected_map_observations.end());
+  for (KeyframeMatchRecord& k : r.keyframes) {
+    for (MapMatch& match : k.matches) match.kept = !rejected.contains({k.t_ns, match.landmark_id});
+  }
   // Stretches between keyframes with matches; the first keyframe (the initial state) counts
   // as matched, as the run starts from a known pose.
   std::int64_t anchor_t_ns = r.odometry.frames.empty() ? 0 : r.odometry.frames.front().state.t_ns;
@@ -180,14 +189,15 @@ LocalizationResult RunLocalization(const LocalizationOptions& options, const Cam
 }
 
 std::string FormatMapMatchLog(const std::vector<KeyframeMatchRecord>& keyframes) {
-  std::string text = "#t_ns,landmark_id,class,u_px,v_px,x_m,y_m,z_m,hamming,chi2\n";
+  std::string text = std::string(kMapMatchLogHeader) + "\n";
   char line[320];
   for (const KeyframeMatchRecord& k : keyframes) {
     for (const MapMatch& m : k.matches) {
-      std::snprintf(line, sizeof line, "%lld,%lld,%s,%.17g,%.17g,%.17g,%.17g,%.17g,%d,%.17g\n",
+      std::snprintf(line, sizeof line, "%lld,%lld,%s,%.17g,%.17g,%.17g,%.17g,%.17g,%d,%.17g,%d\n",
                     static_cast<long long>(k.t_ns), static_cast<long long>(m.landmark_id),
                     std::string(Name(m.landmark_class)).c_str(), m.pixel.x(), m.pixel.y(),
-                    m.p_in_world.x(), m.p_in_world.y(), m.p_in_world.z(), m.distance, m.chi2);
+                    m.p_in_world.x(), m.p_in_world.y(), m.p_in_world.z(), m.distance, m.chi2,
+                    m.kept ? 1 : 0);
       text += line;
     }
   }
@@ -195,11 +205,10 @@ std::string FormatMapMatchLog(const std::vector<KeyframeMatchRecord>& keyframes)
 }
 
 std::vector<LoggedMapMatch> ParseMapMatchLog(std::string_view text, const std::string& source) {
-  constexpr std::string_view kHeader = "#t_ns,landmark_id,class,u_px,v_px,x_m,y_m,z_m,hamming,chi2";
-  ExpectCsvHeader(text, kHeader, source);
+  ExpectCsvHeader(text, kMapMatchLogHeader, source);
   std::vector<LoggedMapMatch> rows;
   for (const CsvRow& row : ParseCsv(text, source)) {
-    row.ExpectSize(10);
+    row.ExpectSize(11);
     LoggedMapMatch m;
     m.t_ns = row.Int(0);
     m.landmark_id = row.Int(1);
@@ -212,6 +221,9 @@ std::vector<LoggedMapMatch> ParseMapMatchLog(std::string_view text, const std::s
     if (distance < 0 || distance > 256) row.Fail(8, "Hamming distance outside [0, 256]");
     m.distance = static_cast<int>(distance);
     m.chi2 = row.Double(9);
+    const std::int64_t kept = row.Int(10);
+    if (kept != 0 && kept != 1) row.Fail(10, "kept must be 0 or 1");
+    m.kept = kept == 1;
     rows.push_back(m);
   }
   return rows;

@@ -105,10 +105,11 @@ struct LoggedMapMatch {
   Eigen::Vector3d p_in_world = Eigen::Vector3d::Zero();  // the map landmark [m]
   int distance = 0;                                      // Hamming [bits]
   double chi2 = 0.0;                                     // at the predicted pose [-]
+  bool kept = true;                                      // not removed by the smoother
 };
 
-/// "#t_ns,landmark_id,class,u_px,v_px,x_m,y_m,z_m,hamming,chi2" and one row per match of
-/// every keyframe, in order (class by name; numbers round-trip).
+/// "#t_ns,landmark_id,class,u_px,v_px,x_m,y_m,z_m,hamming,chi2,kept" and one row per match
+/// of every keyframe, in order (class by name; numbers round-trip; kept 1 or 0).
 std::string FormatMapMatchLog(const std::vector<KeyframeMatchRecord>& keyframes);
 
 /// Parses FormatMapMatchLog's text; InputError "source:line: ..." on a bad header, row,

@@ -60,6 +60,9 @@ struct MapMatch {
   SemanticClass landmark_class = SemanticClass::kVoid;
   int distance = 0;          // Hamming [bits]
   double chi2 = 0.0;         // predicted reprojection error, Mahalanobis squared [-]
+  // False when the smoother removed the observation after a solve (its whitened residual at
+  // the solved pose over matching.outlier_chi2); set by MapLocalizer::Result.
+  bool kept = true;
 };
 
 /// Counts of one matching pass (each candidate lands in exactly one bucket).

@@ -142,6 +142,7 @@ struct VisualInertialOdometry::Impl {
 
   std::vector<OdometryFrame> frames;
   std::vector<TrackObservationRecord> records;
+  std::vector<MapObservationRef> rejected_map_observations;
   std::map<std::int64_t, std::pair<TrackObservationRecord, bool>> last_observation;  // logged?
   OdometryCounters counters;
 };
@@ -269,6 +270,9 @@ std::optional<OdometryFrame> VisualInertialOdometry::Impl::OnFrame(const CameraF
   };
   const auto count_step = [&](const SmootherStepSummary& step) {
     ++counters.keyframes;
+    rejected_map_observations.insert(rejected_map_observations.end(),
+                                     step.rejected_map_observations.begin(),
+                                     step.rejected_map_observations.end());
     out.smoother_status = step.status;
     out.num_landmarks_used = step.num_landmarks_used;
     switch (step.status) {
@@ -385,6 +389,7 @@ OdometryResult VisualInertialOdometry::Result() const {
   r.gate_log = m.ledger.LogRows();
   r.counters = m.counters;
   r.track_observations = m.records;
+  r.rejected_map_observations = m.rejected_map_observations;
   for (const auto& [id, last] : m.last_observation) {
     if (!last.second) r.track_observations.push_back(last.first);
   }

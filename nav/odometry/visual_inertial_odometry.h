@@ -115,6 +115,8 @@ struct OdometryResult {
   std::vector<OdometryFrame> frames;          // one per processed camera frame, in order
   std::vector<GateLogRow> gate_log;           // one row per track, by id
   std::vector<TrackObservationRecord> track_observations;  // see observation_log_stride
+  // Map-landmark observations (KeyframeHook input) the smoother removed after a solve.
+  std::vector<MapObservationRef> rejected_map_observations;
   OdometryCounters counters;
 
   /// The per-frame states (for FormatEurocStates) and poses (FormatTum).

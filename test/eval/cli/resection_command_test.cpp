@@ -7,6 +7,7 @@
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <cstdio>
 #include <fstream>
 
 #include <OpenImageIO/imageio.h>
@@ -174,6 +175,14 @@ TEST_CASE("semnav eval: the map matches of a GPS-denied run are scored against t
   // measured; the rest are look-alike window corners of the repetitive facades inside the
   // search window). A wrong camera or frame in the scoring gives almost none.
   CHECK(m["true_fraction"].get<double>() >= 0.6);
+  // The smoother's post-solve check removes look-alikes, not true matches.
+  const std::int64_t kept = m["kept"].get<std::int64_t>();
+  std::printf("map matches: %lld, %.3f true; kept %lld (%.3f true)\n",
+              static_cast<long long>(m["matches"].get<std::int64_t>()), m["true_fraction"].get<double>(),
+              static_cast<long long>(kept), m["kept_true_fraction"].get<double>());
+  CHECK(kept < m["matches"].get<std::int64_t>());
+  CHECK(m["kept_true_fraction"].get<double>() > m["true_fraction"].get<double>());
+  CHECK(m["removed_true_fraction"].get<double>() < m["true_fraction"].get<double>());
   std::int64_t per_class = 0;
   for (const auto& [name, c] : m["by_class"].items()) per_class += c["matches"].get<std::int64_t>();
   CHECK(per_class == m["matches"].get<std::int64_t>() - m["unscored"].get<std::int64_t>());
@@ -182,7 +191,7 @@ TEST_CASE("semnav eval: the map matches of a GPS-denied run are scored against t
   const std::string before = ReadFileCapped(run / "metrics.json", 1 << 24);
   {
     std::ofstream log(run / "map_match_log.csv", std::ios::app);
-    log << "1,2,Spaceship,1,2,3,4,5,6,7\n";
+    log << "1,2,Spaceship,1,2,3,4,5,6,7,1\n";
   }
   r = RunCommand(SemnavExe() + " eval " + run.string() + " --json");
   CHECK(r.exit_code == 2);

@@ -53,6 +53,27 @@ TEST_CASE("ATE: a constant offset is the error unaligned and vanishes after SE(3
   REQUIRE(aligned.distance_m.back() == Approx(PathLength(truth)));
 }
 
+TEST_CASE("ATE: the error vectors in the body frame split along-track, cross-track and up",
+          "[metrics]") {
+  const Trajectory truth = Truth();
+  Trajectory estimate = truth;
+  // 0.3 m east and 0.1 m down in the world: on the first (eastbound) leg that is 0.3 m
+  // forward, on the second (heading 79 turn steps of pi/160, nearly north) nearly 0.3 m to
+  // the right.
+  for (auto& p : estimate) p.world_from_body.translation += Eigen::Vector3d(0.3, 0.0, -0.1);
+  const auto raw = ComputeAbsoluteError(estimate, truth, AlignMode::kNone);
+  REQUIRE(raw.errors_in_body_m.size() == truth.size());
+  REQUIRE((raw.errors_in_body_m[100] - Eigen::Vector3d(0.3, 0.0, -0.1)).norm() < 1e-12);
+  const double heading = 79 * M_PI / 160.0;
+  REQUIRE((raw.errors_in_body_m[700] -
+           Eigen::Vector3d(0.3 * std::cos(heading), -0.3 * std::sin(heading), -0.1)).norm() < 1e-9);
+  const std::vector<Eigen::Vector3d> two = {{0.3, 0.0, -0.1}, {0.0, -0.3, -0.1}};
+  const AxisErrors axes = ComputeAxisErrors(two);
+  REQUIRE((axes.rmse - Eigen::Vector3d(0.3 / std::sqrt(2.0), 0.3 / std::sqrt(2.0), 0.1)).norm() < 1e-12);
+  REQUIRE((axes.mean - Eigen::Vector3d(0.15, -0.15, -0.1)).norm() < 1e-12);
+  REQUIRE(ComputeAxisErrors({}).rmse.isZero());
+}
+
 TEST_CASE("ATE: poses outside the truth's time span are not matched", "[metrics]") {
   const Trajectory truth = Truth();
   Trajectory estimate = {truth[5], truth[6]};

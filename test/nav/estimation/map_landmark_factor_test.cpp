@@ -9,6 +9,7 @@
 #include <cmath>
 #include <cstdio>
 #include <memory>
+#include <set>
 #include <vector>
 
 #include <Eigen/Dense>
@@ -163,7 +164,7 @@ struct MapDrive {
   CameraRig rig;
   std::vector<KeyframeInput> keyframes;
   std::vector<NavState> truth;  // at the keyframes, first = initial
-  int outliers = 0;
+  std::set<MapObservationRef> outliers;  // the random-pixel observations
 };
 
 // A straight drive with an ideal IMU and map landmarks along both sides; every observation
@@ -208,7 +209,7 @@ MapDrive MakeMapDrive(double duration_s, bool with_map, int outlier_every) {
         o.landmark_cov_m2 = landmark_cov;
         if (outlier_every > 0 && ++counter % outlier_every == 0) {
           o.pixel = Eigen::Vector2d(r.Uniform(0, 639), r.Uniform(0, 479));
-          ++d.outliers;
+          d.outliers.insert({in.t_ns, o.map_id});
         } else {
           o.pixel = *px + kPixelSigma * Eigen::Vector2d(r.Normal(), r.Normal());
         }
@@ -223,7 +224,8 @@ MapDrive MakeMapDrive(double duration_s, bool with_map, int outlier_every) {
 struct MapRun {
   double max_error_m = 0.0;
   double final_error_m = 0.0;
-  int map_used_newest = 0, rejected = 0, marginalized = 0, imu_only = 0;
+  int map_used_newest = 0, marginalized = 0, imu_only = 0;
+  std::vector<MapObservationRef> rejected;
 };
 
 MapRun RunMapDrive(const MapDrive& d, int window_size) {
@@ -240,7 +242,8 @@ MapRun RunMapDrive(const MapDrive& d, int window_size) {
     const SmootherStepSummary s = smoother.AddKeyframe(d.keyframes[k]);
     CHECK(s.status != SmootherStatus::kSolverFailed);
     out.map_used_newest += s.num_map_observations_new;
-    out.rejected += s.num_map_observations_rejected;
+    out.rejected.insert(out.rejected.end(), s.rejected_map_observations.begin(),
+                        s.rejected_map_observations.end());
     out.marginalized += s.num_map_observations_marginalized;
     out.imu_only += s.status == SmootherStatus::kImuOnly;
     const double e = (smoother.LatestState().world_from_body.translation -
@@ -272,18 +275,25 @@ TEST_CASE("SlidingWindowSmoother: map-landmark observations hold the pose to the
   // Window 4: every keyframe but the last three was marginalized with its map factors.
   CHECK(with_map.marginalized > 0);
   // Inliers fail the 99.9 % chi-square bound at about that rate; allow five times it.
-  CHECK(with_map.rejected <= with_map.map_used_newest / 200);
+  CHECK(static_cast<int>(with_map.rejected.size()) <= with_map.map_used_newest / 200);
 }
 
 TEST_CASE("SlidingWindowSmoother: map-landmark outliers are removed by the chi-square check",
           "[smoother][map]") {
   const MapDrive d = MakeMapDrive(4.0, true, 10);
-  REQUIRE(d.outliers > 20);
+  const int injected = static_cast<int>(d.outliers.size());
+  REQUIRE(injected > 20);
   const MapRun run = RunMapDrive(d, 4);
-  std::printf("map outliers: %d injected, %d rejected, max error %.3f m\n", d.outliers,
-              run.rejected, run.max_error_m);
+  // Each removal names its keyframe and map landmark: the removed ones are the injected ones.
+  int removed_outliers = 0;
+  for (const MapObservationRef& ref : run.rejected) removed_outliers += d.outliers.contains(ref);
+  const int removed_inliers = static_cast<int>(run.rejected.size()) - removed_outliers;
+  std::printf("map outliers: %d injected, %d of them removed, %d inliers removed, max error %.3f m\n",
+              injected, removed_outliers, removed_inliers, run.max_error_m);
   // A random pixel is almost never within 3.7 sigma (0.5 px) of the truth.
-  CHECK(run.rejected >= d.outliers * 9 / 10);
+  CHECK(removed_outliers >= injected * 9 / 10);
+  // Inliers fail the 99.9 % bound about once in a thousand: allow five times that.
+  CHECK(removed_inliers <= run.map_used_newest / 200);
   CHECK(run.max_error_m < kMapMaxErrorM);
 }
 

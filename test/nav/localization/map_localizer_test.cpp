@@ -199,6 +199,19 @@ TEST_CASE("MapLocalizer: the map corrects an initial position odometry alone kee
   int road_rejected = 0;
   for (const KeyframeMatchRecord& k : loc.keyframes) road_rejected += k.stats.rejected_landmark_class;
   CHECK(road_rejected > 0);
+  // Every observation the smoother removed is one match marked not kept, and the match log
+  // carries the marks.
+  const std::vector<LoggedMapMatch> log = ParseMapMatchLog(FormatMapMatchLog(loc.keyframes), "log");
+  REQUIRE(static_cast<int>(log.size()) == loc.total_matches);
+  std::size_t removed = 0, i = 0;
+  for (const KeyframeMatchRecord& k : loc.keyframes) {
+    for (const MapMatch& m : k.matches) {
+      removed += !m.kept;
+      CHECK(log[i].kept == m.kept);
+      CHECK(log[i++].landmark_id == m.landmark_id);
+    }
+  }
+  CHECK(removed == loc.odometry.rejected_map_observations.size());
 }
 
 TEST_CASE("MapLocalizer: gate off matches Road landmarks that the navigation gate keeps out",
