@@ -68,7 +68,7 @@ odometry:                    # configs/odometry/default.yaml
         Bike: {Building: 0.0275, Pavement: 0.0138, Fence: 0.0138, Vehicle: 0.0275, Pedestrian: 0.0551, Bike: 0.8623}
   estimation:                  # configs/estimation/default.yaml
     window_size: 10              # keyframes in the optimization
-    max_iterations: 10           # Levenberg-Marquardt iterations per keyframe
+    max_iterations: 30           # differs from odometry's 10: LocalizationOdometryDefaults
     num_threads: 1               # 1 is bit-reproducible
     marginalization: schur       # schur | fix_oldest
     marginalize_landmarks: true  # schur: keep what the oldest keyframe's observations add to landmarks

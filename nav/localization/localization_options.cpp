@@ -41,6 +41,12 @@ void LocalizationOptions::Validate() const {
   matching.Validate();
 }
 
+OdometryOptions LocalizationOdometryDefaults() {
+  OdometryOptions o;
+  o.estimation.max_iterations = 30;
+  return o;
+}
+
 LocalizationOptions ReadLocalizationOptions(const ConfigDocument& doc) {
   CheckGateNodes(doc, {"gate", "odometry.gate"});
   return ReadOptions<LocalizationOptions>(doc);

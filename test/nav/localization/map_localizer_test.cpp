@@ -363,6 +363,8 @@ TEST_CASE("LocalizationOptions: the preset loads, names its gate and rejects bad
   LocalizationOptions defaults;
   CHECK(EffectiveConfigYaml(preset.matching) == EffectiveConfigYaml(defaults.matching));
   CHECK(EffectiveConfigYaml(preset.gate) == EffectiveConfigYaml(defaults.gate));
+  CHECK(preset.odometry.estimation.max_iterations == defaults.odometry.estimation.max_iterations);
+  CHECK(defaults.odometry.estimation.max_iterations > OdometryOptions{}.estimation.max_iterations);
   const ConfigDocument bad = ConfigDocument::FromString("gate:\n  valid_classes: [Buildng]\n", "bad.yaml");
   CHECK_THROWS_WITH(ReadLocalizationOptions(bad), Catch::Contains("bad.yaml:2") && Catch::Contains("Buildng"));
   const ConfigDocument range = ConfigDocument::FromString(

@@ -44,9 +44,12 @@ TEST_CASE("OdometryOptions: the presets' tracking and estimation sections are th
     OdometryOptions p =
         ReadOdometryOptions(ConfigDocument::FromString(YAML::Dump(node), std::string(preset) + ": odometry"));
     if (std::string(preset) == "configs/localization/default.yaml") {
-      // Its one documented difference: a rough initial fix, the map decides.
+      // Its documented differences: a rough initial fix, the map decides; more solver
+      // iterations for the map factors.
       CHECK(p.estimation.initial_prior.position_sigma_m == 0.5);
       p.estimation.initial_prior.position_sigma_m = InitialPriorOptions{}.position_sigma_m;
+      CHECK(p.estimation.max_iterations == 30);
+      p.estimation.max_iterations = SmootherOptions{}.max_iterations;
     }
     CHECK(EffectiveConfigYaml(p.tracking) == tracking_defaults);
     CHECK(EffectiveConfigYaml(p.estimation) == estimation_defaults);
