@@ -232,23 +232,44 @@ nlohmann::json MapMatchMetrics(const std::filesystem::path& run, const sim::Driv
   const std::vector<LoggedMapMatch> matches =
       ParseMapMatchLog(ReadFileCapped(path, kMaxRunFileBytes), path.string());
   TrueLabels true_labels(drive);
-  struct ClassScore {
+  // Match counts of one map class or of all: true = within kTrueMatchPx; kept = not removed by
+  // the smoother.
+  struct Score {
     std::int64_t matches = 0, within = 0, kept = 0, kept_within = 0;
+    void Add(bool is_true, bool is_kept) {
+      ++matches;
+      within += is_true;
+      kept += is_kept;
+      kept_within += is_true && is_kept;
+    }
+    nlohmann::json Json() const {
+      return {{"matches", matches},
+              {"true", within},
+              {"true_fraction", Fraction(within, matches)},
+              {"kept", kept},
+              {"kept_true_fraction", Fraction(kept_within, kept)},
+              {"removed_true_fraction", Fraction(within - kept_within, matches - kept)}};
+    }
+  };
+  struct ClassScore {
+    Score score;
     std::array<std::int64_t, kNumSemanticClasses + 1> true_class{};  // the last: Void or outside
     std::vector<double> error_px;
   };
   std::array<ClassScore, kNumSemanticClasses + 1> by_class;  // the last: Void
-  std::int64_t total = 0, within = 0, kept = 0, kept_within = 0, unscored = 0;
+  Score all;
+  std::int64_t unscored = 0;
   const auto index_of = [](SemanticClass c) {
     return c == SemanticClass::kVoid ? kNumSemanticClasses : LabelIndex(c);
   };
   const auto name_of = [](int k) {
     return std::string(k < kNumSemanticClasses ? Name(kAllSemanticClasses[k]) : Name(SemanticClass::kVoid));
   };
-  for (const LoggedMapMatch& m : matches) {
-    const std::optional<Rigid3d> pose = PoseAt(truth, m.t_ns);
-    if (!true_labels.HasFrame(m.t_ns) || !pose) {
-      throw InputError(path.string() + ": a match at t_ns " + std::to_string(m.t_ns) +
+  for (const LoggedMapMatch& logged : matches) {
+    const MapMatch& m = logged.match;
+    const std::optional<Rigid3d> pose = PoseAt(truth, logged.t_ns);
+    if (!true_labels.HasFrame(logged.t_ns) || !pose) {
+      throw InputError(path.string() + ": a match at t_ns " + std::to_string(logged.t_ns) +
                        " is at no frame of the drive with ground truth");
     }
     const Rigid3d cam_from_world = (*pose * drive.camera.body_from_cam).Inverse();
@@ -258,48 +279,33 @@ nlohmann::json MapMatchMetrics(const std::filesystem::path& run, const sim::Driv
       continue;
     }
     const double error = (*px - m.pixel).norm();
-    const std::optional<int> label = true_labels.At(m.t_ns, m.pixel);
+    const std::optional<int> label = true_labels.At(logged.t_ns, m.pixel);
     ClassScore& s = by_class[static_cast<std::size_t>(index_of(m.landmark_class))];
-    ++s.matches;
-    ++total;
+    s.score.Add(error <= kTrueMatchPx, m.kept);
+    all.Add(error <= kTrueMatchPx, m.kept);
     s.error_px.push_back(error);
-    const bool is_true = error <= kTrueMatchPx;
-    s.within += is_true;
-    within += is_true;
-    s.kept += m.kept;
-    kept += m.kept;
-    s.kept_within += m.kept && is_true;
-    kept_within += m.kept && is_true;
     ++s.true_class[static_cast<std::size_t>(label && *label < kNumSemanticClasses ? *label : kNumSemanticClasses)];
   }
   nlohmann::json per_class = nlohmann::json::object();
   for (int k = 0; k <= kNumSemanticClasses; ++k) {
     const ClassScore& s = by_class[static_cast<std::size_t>(k)];
-    if (s.matches == 0) continue;
+    if (s.score.matches == 0) continue;
     const eval::ErrorStats e = eval::ComputeStats(s.error_px);
     nlohmann::json true_classes = nlohmann::json::object();
     for (int t = 0; t <= kNumSemanticClasses; ++t) {
       if (s.true_class[static_cast<std::size_t>(t)] > 0) true_classes[name_of(t)] = s.true_class[static_cast<std::size_t>(t)];
     }
-    per_class[name_of(k)] = {{"matches", s.matches},
-                       {"true", s.within},
-                       {"true_fraction", Fraction(s.within, s.matches)},
-                       {"kept", s.kept},
-                       {"kept_true_fraction", Fraction(s.kept_within, s.kept)},
-                       {"removed_true_fraction", Fraction(s.within - s.kept_within, s.matches - s.kept)},
-                       {"median_error_px", e.median},
-                       {"p90_error_px", e.p90},
-                       {"true_classes", true_classes}};
+    nlohmann::json c = s.score.Json();
+    c["median_error_px"] = e.median;
+    c["p90_error_px"] = e.p90;
+    c["true_classes"] = true_classes;
+    per_class[name_of(k)] = c;
   }
-  return {{"matches", total},
-          {"true", within},
-          {"true_fraction", Fraction(within, total)},
-          {"kept", kept},
-          {"kept_true_fraction", Fraction(kept_within, kept)},
-          {"removed_true_fraction", Fraction(within - kept_within, total - kept)},
-          {"true_match_px", kTrueMatchPx},
-          {"unscored", unscored},
-          {"by_class", per_class}};
+  nlohmann::json out = all.Json();
+  out["true_match_px"] = kTrueMatchPx;
+  out["unscored"] = unscored;
+  out["by_class"] = per_class;
+  return out;
 }
 
 void RunEval(const EvalArgs& args, const Context& context) {

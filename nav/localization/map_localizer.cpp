@@ -3,10 +3,10 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <cmath>
 #include <optional>
 #include <set>
 #include <string>
-#include <cmath>
 #include <utility>
 
 #include "nav/core/csv.h"
@@ -209,8 +209,9 @@ std::vector<LoggedMapMatch> ParseMapMatchLog(std::string_view text, const std::s
   std::vector<LoggedMapMatch> rows;
   for (const CsvRow& row : ParseCsv(text, source)) {
     row.ExpectSize(11);
-    LoggedMapMatch m;
-    m.t_ns = row.Int(0);
+    LoggedMapMatch logged;
+    logged.t_ns = row.Int(0);
+    MapMatch& m = logged.match;
     m.landmark_id = row.Int(1);
     const std::optional<SemanticClass> c = TryParseSemanticClass(row.Text(2));
     if (!c) row.Fail(2, "unknown semantic class");
@@ -224,7 +225,7 @@ std::vector<LoggedMapMatch> ParseMapMatchLog(std::string_view text, const std::s
     const std::int64_t kept = row.Int(10);
     if (kept != 0 && kept != 1) row.Fail(10, "kept must be 0 or 1");
     m.kept = kept == 1;
-    rows.push_back(m);
+    rows.push_back(logged);
   }
   return rows;
 }

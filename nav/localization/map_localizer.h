@@ -96,16 +96,11 @@ class MapLocalizer {
 };
 
 /// One accepted map match of a run, as <run>/map_match_log.csv holds it (for the evaluator,
-/// which projects the landmark into the true camera at t_ns).
+/// which projects the landmark into the true camera at t_ns). The log leaves out the match's
+/// feature_index and cov_m2, which stay at their defaults.
 struct LoggedMapMatch {
-  std::int64_t t_ns = 0;
-  std::int64_t landmark_id = -1;
-  SemanticClass landmark_class = SemanticClass::kVoid;
-  Eigen::Vector2d pixel = Eigen::Vector2d::Zero();       // matched keypoint, distorted [px]
-  Eigen::Vector3d p_in_world = Eigen::Vector3d::Zero();  // the map landmark [m]
-  int distance = 0;                                      // Hamming [bits]
-  double chi2 = 0.0;                                     // at the predicted pose [-]
-  bool kept = true;                                      // not removed by the smoother
+  std::int64_t t_ns = 0;  // the keyframe's stamp
+  MapMatch match;
 };
 
 /// "#t_ns,landmark_id,class,u_px,v_px,x_m,y_m,z_m,hamming,chi2,kept" and one row per match

@@ -207,8 +207,8 @@ TEST_CASE("MapLocalizer: the map corrects an initial position odometry alone kee
   for (const KeyframeMatchRecord& k : loc.keyframes) {
     for (const MapMatch& m : k.matches) {
       removed += !m.kept;
-      CHECK(log[i].kept == m.kept);
-      CHECK(log[i++].landmark_id == m.landmark_id);
+      CHECK(log[i].match.kept == m.kept);
+      CHECK(log[i++].match.landmark_id == m.landmark_id);
     }
   }
   CHECK(removed == loc.odometry.rejected_map_observations.size());
