@@ -108,7 +108,6 @@ class Canvas {
       }
     }
   }
-  // Independent per-pixel grain (grey).
   // Every pixel towards `base`: px = base + keep (px - base).
   void Flatten(const Rgb& base, float keep) {
     for (Rgb& p : px_) {
@@ -117,7 +116,7 @@ class Canvas {
       p.b = base.b + keep * (p.b - base.b);
     }
   }
-
+  // Independent per-pixel grain (grey).
   void Grain(RandomSequence& rng, float amplitude) {
     for (Rgb& p : px_) {
       const float d = amplitude * static_cast<float>(rng.Uniform(-1.0, 1.0));
