@@ -86,9 +86,8 @@ struct MapMatchingOptions {
 };
 
 /// The odometry GPS-denied navigation runs on by default: OdometryOptions{} with 30
-/// Levenberg-Marquardt iterations per keyframe instead of 10. With ~100 map factors per
-/// keyframe the solver takes 6-57 (median 10) small successful steps; at 10 about half the
-/// keyframes stopped at the cap (docs/experiments.md).
+/// Levenberg-Marquardt iterations per keyframe instead of 10: with ~100 map factors per
+/// keyframe about half the keyframes stopped at a cap of 10 (docs/experiments.md).
 OdometryOptions LocalizationOdometryDefaults();
 
 /// Everything GPS-denied navigation is configured by (see the file comment).
