@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <map>
+#include <optional>
 #include <string>
 
 #include "eval/experiments/internal/result_tables.h"
@@ -14,6 +15,7 @@ namespace {
 
 using nlohmann::json;
 using experiments_internal::CompareTable;
+using experiments_internal::DriveFrameCount;
 using experiments_internal::FeaturesTable;
 using experiments_internal::FormatRate;
 using experiments_internal::Gather;
@@ -89,6 +91,26 @@ json SweepJson(const ExperimentOptions& options, const ExperimentPlan& plan, con
   return {{"points", points}, {"curves", curve_json}};
 }
 
+// The camera frames of the drive step `i` covers: its own when it is a drive step, else its
+// first direct input that is one; empty without such a finished drive. A step with a frame
+// stride (features, segmentation) still counts the whole drive: frames/s in the report is the
+// rate at which a step gets through a drive.
+std::optional<std::size_t> StepFrames(const ExperimentPlan& plan, const RunStepsSummary& summary, std::size_t i) {
+  const auto& all = plan.steps.steps();
+  std::optional<std::size_t> drive;
+  if (all[i].kind == "drive") {
+    drive = i;
+  } else {
+    const auto it = std::find_if(all[i].inputs.begin(), all[i].inputs.end(),
+                                 [&](std::size_t in) { return all[in].kind == "drive"; });
+    if (it != all[i].inputs.end()) drive = *it;
+  }
+  if (!drive) return std::nullopt;
+  const StepOutcome& o = summary.outcomes.at(*drive);
+  if (o.status != StepStatus::kRan && o.status != StepStatus::kCached) return std::nullopt;
+  return DriveFrameCount(o.dir / "drive");
+}
+
 }  // namespace
 
 json CollectMetrics(const ExperimentOptions& options, const ExperimentPlan& plan,
@@ -103,6 +125,7 @@ json CollectMetrics(const ExperimentOptions& options, const ExperimentPlan& plan
     json s = {{"label", all[i].label}, {"kind", all[i].kind}, {"hash", all[i].hash},
               {"dir", o.dir.string()}, {"status", StatusName(o.status)}, {"wall_s", o.wall_s},
               {"cpu_s", o.cpu_s}, {"peak_rss_mb", o.peak_rss_mb}};
+    if (const std::optional<std::size_t> frames = StepFrames(plan, summary, i)) s["frames"] = *frames;
     if (o.status == StepStatus::kSkipped) {
       s["message"] = "needs '" + o.blocked_by + "', which failed: " + o.message;
     } else if (!o.message.empty()) {

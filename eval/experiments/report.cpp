@@ -225,11 +225,15 @@ std::vector<TextTable> AllTables(const json& metrics) {
   out.push_back(gates);
   TextTable steps;
   steps.title = "Steps";
-  steps.header = {"step", "status", "wall [s]", "CPU [s]", "peak RSS [MiB]", "folder", "message"};
+  steps.caption = "frames: the camera frames of the step's drive (whole, also for steps with a stride); frames/s: those over the step's wall time.";
+  steps.header = {"step", "status", "wall [s]", "CPU [s]", "frames", "frames/s", "peak RSS [MiB]", "folder", "message"};
   for (const json& s : At(metrics, "steps")) {
+    const json& frames = At(s, "frames");
+    const double wall = s["wall_s"].get<double>();
+    const json rate = frames.is_number() && wall > 0.0 ? json(frames.get<double>() / wall) : json();
     steps.rows.push_back({Str(s["label"]), Str(s["status"]), Num(s["wall_s"], "%.1f"), Num(At(s, "cpu_s"), "%.1f"),
-                          Num(At(s, "peak_rss_mb"), "%.0f"), fs::path(Str(s["dir"])).filename().string(),
-                          Str(At(s, "message"))});
+                          Num(frames, "%.0f"), Num(rate, "%.1f"), Num(At(s, "peak_rss_mb"), "%.0f"),
+                          fs::path(Str(s["dir"])).filename().string(), Str(At(s, "message"))});
   }
   out.push_back(steps);
   return out;

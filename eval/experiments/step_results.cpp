@@ -3,6 +3,7 @@
 #include <cmath>
 #include <cstdio>
 #include <exception>
+#include <fstream>
 
 #include "nav/core/file_io.h"
 
@@ -24,6 +25,18 @@ std::optional<json> ReadJson(const fs::path& path) {
   } catch (const std::exception&) {
     return std::nullopt;
   }
+}
+
+std::optional<std::size_t> DriveFrameCount(const fs::path& drive) {
+  std::ifstream in(drive / "mav0" / "cam0" / "data.csv");
+  if (!in) return std::nullopt;
+  std::size_t rows = 0;
+  std::string line;
+  while (std::getline(in, line)) {
+    if (!line.empty() && line[0] != '#') ++rows;
+  }
+  if (in.bad()) return std::nullopt;
+  return rows;
 }
 
 std::optional<double> Number(const json& j, const std::vector<std::string>& keys) {

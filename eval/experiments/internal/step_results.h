@@ -54,6 +54,10 @@ Values Gather(const std::vector<std::size_t>& steps, const ExperimentPlan& plan,
               const RunStepsSummary& summary, const std::string& file, const MetricPaths& metrics,
               const std::string& prefix = "");
 
+/// The camera frames of the drive folder `drive` (the rows of mav0/cam0/data.csv); empty when
+/// the file is missing or unreadable.
+std::optional<std::size_t> DriveFrameCount(const std::filesystem::path& drive);
+
 /// A label error rate as step labels and sweep metric names spell it (printf %g).
 std::string FormatRate(double r);
 

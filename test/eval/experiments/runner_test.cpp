@@ -95,6 +95,22 @@ TEST_CASE("LoadExperiment: malformed experiment files are InputErrors naming the
   bad("name: [unclosed\n", "experiment.yaml");
 }
 
+TEST_CASE("LoadExperiment: every shipped experiment loads and plans", "[experiments]") {
+  const fs::path dir = test::TempDir("exp_shipped");
+  int files = 0;
+  for (const fs::directory_entry& e : fs::directory_iterator(test::SourceDir() / "configs" / "experiments")) {
+    if (e.path().extension() != ".yaml") continue;
+    INFO(e.path());
+    ++files;
+    const ExperimentOptions o = LoadExperiment(e.path(), {});
+    const PlanMode mode = o.sweep.drives.empty() ? PlanMode::kTables : PlanMode::kSweep;
+    const ExperimentPlan plan = BuildExperimentPlan(o, dir / e.path().stem(), mode, "k");
+    CHECK(plan.steps.steps().size() > 0);
+    if (mode == PlanMode::kTables) CHECK(plan.drive.size() == o.drives.size());
+  }
+  CHECK(files >= 6);  // ci, ci_street, ci_wheel, label_noise, paper, paper_full
+}
+
 TEST_CASE("LoadExperiment: --set reaches the free-key gates and plain fields", "[experiments]") {
   const fs::path dir = test::TempDir("exp_set");
   const ExperimentOptions o =
@@ -185,6 +201,9 @@ TEST_CASE("RunExperiment: tables beside the paper, unavailable tables, gates and
   CHECK_THAT(m["executable"]["key"].get<std::string>(), Catch::StartsWith("sha256:"));  // the stub script
   CHECK_THAT(Slurp(out / "report.html"), Contains("<table>"));
   CHECK(nlohmann::json::parse(Slurp(out / "metrics.json"))["gates"].size() == 3);
+  // Every step counts the frames of its drive (the stub's 3), even one that was skipped.
+  for (const nlohmann::json& step : m["steps"]) CHECK(step["frames"] == 3);
+  CHECK_THAT(md, Contains("| frames | frames/s |"));
 
   // The same run again spawns nothing but the failing maps.
   const int calls = test::StubCalls(dir);

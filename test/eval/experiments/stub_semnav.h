@@ -38,7 +38,9 @@ done
 case "$cmd" in
   drive)
     [ -n "$SEMNAV_STUB_FAIL_DRIVE" ] && { echo "semnav: error: stub drive failure" >&2; exit 2; }
-    mkdir -p "$out/mav0" && echo "drive of $first" > "$out/manifest.json" ;;
+    mkdir -p "$out/mav0/cam0" && echo "drive of $first" > "$out/manifest.json"
+    printf '#timestamp [ns],filename\n0,0.png\n50000000,50000000.png\n100000000,100000000.png\n' \
+      > "$out/mav0/cam0/data.csv" ;;
   nav)
     if [ -n "$map" ]; then echo "semnav: internal error: 'nav --map' is not implemented yet" >&2; exit 3; fi
     mkdir -p "$out" && echo "$gate" > "$out/gate.txt" ;;
