@@ -15,14 +15,27 @@ if(NOT CMAKE_BUILD_TYPE)
   set(CMAKE_BUILD_TYPE RelWithDebInfo CACHE STRING "Build type" FORCE)
 endif()
 
-find_program(CCACHE_PROGRAM ccache)
-if(CCACHE_PROGRAM)
-  set(CMAKE_CXX_COMPILER_LAUNCHER "${CCACHE_PROGRAM}")
-  set(CMAKE_C_COMPILER_LAUNCHER "${CCACHE_PROGRAM}")
-endif()
-
 option(SEMNAV_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(SEMNAV_FUZZ "Build libFuzzer targets (needs clang)" OFF)
+# Precompiled headers (cmake/PrecompiledHeaders.cmake): the standard library, Eigen and Catch2
+# parsed once per build instead of once per translation unit. Off for the fuzz build, whose
+# targets' flags differ.
+option(SEMNAV_PCH "Precompile the common headers" ON)
+if(SEMNAV_FUZZ)
+  set(SEMNAV_PCH OFF)
+endif()
+
+find_program(CCACHE_PROGRAM ccache)
+if(CCACHE_PROGRAM)
+  # ccache caches a translation unit that uses a precompiled header only with this sloppiness
+  # (ccache's manual, "Precompiled headers"); ccache 4.7 takes it from the environment only.
+  set(launcher "${CCACHE_PROGRAM}")
+  if(SEMNAV_PCH)
+    set(launcher "${CMAKE_COMMAND};-E;env;CCACHE_SLOPPINESS=pch_defines,time_macros;${CCACHE_PROGRAM}")
+  endif()
+  set(CMAKE_CXX_COMPILER_LAUNCHER "${launcher}")
+  set(CMAKE_C_COMPILER_LAUNCHER "${launcher}")
+endif()
 
 # Floating point must give the same bits everywhere: no contraction into FMA, no fast-math,
 # no host-specific ISA.
@@ -34,6 +47,7 @@ if(SEMNAV_SANITIZE)
 endif()
 
 include(cmake/Dependencies.cmake)
+include(cmake/PrecompiledHeaders.cmake)
 include(cmake/SemnavModule.cmake)
 include(cmake/BuildInfo.cmake)
 

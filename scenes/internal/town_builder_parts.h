@@ -128,7 +128,7 @@ class TownBuilder {
 
  private:
   RandomSequence Rng(std::string_view what, std::uint64_t index, std::uint64_t sub = 0) const {
-    return RandomStream(seed_, std::string("scenes/") + std::string(what)).At(index, sub);
+    return RandomStream(seed_, std::string("scenes/").append(what)).At(index, sub);
   }
 
   int AddTexture(const std::string& name, RgbImage image) {

@@ -20,7 +20,7 @@ const char* ErrorName(RTCError code) {
 
 }  // namespace
 
-std::string EmbreeDeviceConfig() { return std::string("isa=") + kEmbreeIsa + ",verbose=0"; }
+std::string EmbreeDeviceConfig() { return std::string("isa=").append(kEmbreeIsa).append(",verbose=0"); }
 
 Device::Device() {
   device_ = rtcNewDevice(EmbreeDeviceConfig().c_str());
