@@ -10,6 +10,7 @@
 #include "nav/core/errors.h"
 #include "nav/core/file_io.h"
 #include "nav/core/sha256.h"
+#include "scenes/png_decode.h"
 #include "sim/drive/drive_folder.h"
 
 namespace semnav::sim {
@@ -23,9 +24,20 @@ std::string Read(const std::filesystem::path& path, std::size_t cap) {
   return ReadFileCapped(path, cap);
 }
 
+// The frames, labels and ids the drive writer makes (plain grey PNGs of the expected size and
+// depth) are decoded by scenes::DecodeGreyPng, 2.5x faster than OpenImageIO's libpng reader
+// on a frame image and 10x on a label map (docs/performance.md); any other PNG goes to
+// OpenImageIO, which converts what it can and names what does not match.
 template <typename Pixel>
 Image<Pixel> DecodePng(const std::string& bytes, const std::string& source, int width,
                        int height, OIIO::TypeDesc type) {
+  const scenes::PngHeader header = scenes::ReadPngHeader(bytes, source);
+  if (header.IsPlainGrey() && header.width == width && header.height == height &&
+      header.bit_depth == 8 * static_cast<int>(sizeof(Pixel))) {
+    Image<Pixel> image(width, height);
+    scenes::DecodeGreyPng(bytes, source, image.data.data(), image.data.size() * sizeof(Pixel));
+    return image;
+  }
   OIIO::Filesystem::IOMemReader proxy(const_cast<char*>(bytes.data()), bytes.size());
   auto in = OIIO::ImageInput::create("png");
   if (!in) throw InternalError("OpenImageIO has no PNG reader");
