@@ -2,7 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
-#include <unordered_map>
+#include <vector>
 
 #include "nav/core/errors.h"
 
@@ -40,7 +40,7 @@ Image8 DifficultyGroups(const DifficultyOptions& options, int width, int height,
     }
   }
   if (!instances.empty() && options.small_object_factor > 1.0) {
-    std::unordered_map<std::uint16_t, std::int64_t> area;
+    std::vector<std::int64_t> area(std::size_t{1} << 16, 0);  // pixels per 16-bit instance id
     for (std::uint16_t id : instances.data) {
       if (id != 0) ++area[id];
     }
