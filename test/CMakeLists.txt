@@ -13,8 +13,8 @@ target_link_libraries(semnav_test_main PUBLIC Catch2::Catch2)
 # (Embree geometry, images, label maps), none of which needs the semnav executable, so the
 # sanitized build stays the libraries up to sim/. semnav_test() gives them the ctest label
 # "sanitize" and makes target sanitize_subset depend on them.
-set(SEMNAV_SANITIZE_SUBSET nav/core sim/scene sim/scene/external sim/render sim/segmentation
-    sim/sensors sim/drive)
+set(SEMNAV_SANITIZE_SUBSET nav/core scenes/png sim/scene sim/scene/external sim/render
+    sim/segmentation sim/sensors sim/drive)
 add_custom_target(sanitize_subset)
 
 foreach(module IN LISTS SEMNAV_MODULES)
