@@ -135,29 +135,23 @@ void DecodeGreyPng(std::string_view png, const std::string& source, void* out, s
   // writes) is inflated in place, several are joined first.
   std::size_t at = kSignature.size();
   NextChunk(png, at, source);  // IHDR, checked by ReadPngHeader
-  std::string_view idat;
-  std::string joined;
-  bool idat_done = false, iend = false;
-  while (!iend) {
-    const Chunk c = NextChunk(png, at, source);
+  std::vector<std::string_view> parts;
+  bool after_idat = false;  // a chunk other than IDAT came after the first IDAT
+  for (Chunk c = NextChunk(png, at, source); c.type != "IEND"; c = NextChunk(png, at, source)) {
     if (c.type == "IDAT") {
-      if (idat_done) throw InputError(source + ": PNG IDAT chunks are not consecutive");
-      if (idat.empty() && joined.empty()) {
-        idat = c.data;
-      } else {
-        if (joined.empty()) joined.assign(idat);
-        joined.append(c.data);
-        idat = joined;
-      }
-      continue;
-    }
-    if (!idat.empty() || !joined.empty()) idat_done = true;
-    if (c.type == "IEND") {
-      iend = true;
+      if (after_idat) throw InputError(source + ": PNG IDAT chunks are not consecutive");
+      parts.push_back(c.data);
     } else if (IsCritical(c.type)) {  // a second IHDR, a PLTE (not allowed in grey) or unknown
       throw InputError(source + ": PNG has an unexpected critical chunk '" + std::string(c.type) + "'");
+    } else if (!parts.empty()) {
+      after_idat = true;
     }
   }
+  std::string joined;
+  if (parts.size() > 1) {
+    for (std::string_view part : parts) joined.append(part);
+  }
+  const std::string_view idat = parts.size() == 1 ? parts.front() : std::string_view(joined);
   if (idat.empty()) throw InputError(source + ": PNG has no image data (no IDAT)");
 
   // Filtered rows: one filter byte, then the row's bytes.

@@ -13,25 +13,12 @@
 
 #include "nav/core/errors.h"
 #include "scenes/png_encode.h"
+#include "test/scenes/png_test_pixels.h"
 
 namespace semnav::scenes {
 namespace {
 
 using Catch::Matchers::Contains;
-
-// Noise with flat runs and ramps, so every filter's predictors see both (16-bit: the high and
-// low bytes differ).
-template <typename T>
-std::vector<T> Pixels(int width, int height, std::uint32_t seed) {
-  std::vector<T> p(static_cast<std::size_t>(width) * height);
-  std::uint32_t state = seed;
-  for (std::size_t i = 0; i < p.size(); ++i) {
-    state = state * 1664525u + 1013904223u;
-    const std::size_t x = i % width, y = i / width;
-    p[i] = static_cast<T>(y % 3 == 0 ? x * 977 + y : y % 3 == 1 ? state >> 7 : 42);
-  }
-  return p;
-}
 
 template <typename T>
 std::vector<T> Decode(const std::string& png, int width, int height) {
@@ -98,10 +85,9 @@ std::string Unfiltered(const std::vector<std::uint8_t>& pixels, int width, int h
 
 TEST_CASE("DecodeGreyPng: what EncodePng writes decodes to the same pixels, every filter and depth", "[png]") {
   const int width = 53, height = 17;
-  const std::vector<std::uint8_t> p8 = Pixels<std::uint8_t>(width, height, 7);
-  const std::vector<std::uint16_t> p16 = Pixels<std::uint16_t>(width, height, 9);
-  for (const PngFilter filter : {PngFilter::kNone, PngFilter::kSub, PngFilter::kUp, PngFilter::kAverage,
-                                 PngFilter::kPaeth, PngFilter::kAdaptive}) {
+  const std::vector<std::uint8_t> p8 = TestPixels<std::uint8_t>(width, height, 1, 255);
+  const std::vector<std::uint16_t> p16 = TestPixels<std::uint16_t>(width, height, 1, 65535);
+  for (const PngFilter filter : kFilters) {
     for (const int level : {0, 1, 9}) {
       INFO("filter " << static_cast<int>(filter) << " level " << level);
       const PngEncodeOptions o{.compression_level = level, .filter = filter, .linear = true};
@@ -120,13 +106,13 @@ TEST_CASE("DecodeGreyPng: what EncodePng writes decodes to the same pixels, ever
 
 TEST_CASE("DecodeGreyPng: libpng's PNGs (several IDAT chunks) and hand-split IDATs decode", "[png]") {
   const int width = 300, height = 200;  // noise: well over libpng's 8 KiB IDAT size
-  const std::vector<std::uint8_t> p8 = Pixels<std::uint8_t>(width, height, 3);
+  const std::vector<std::uint8_t> p8 = TestPixels<std::uint8_t>(width, height, 1, 255);
   const std::string libpng8 = LibpngPng(width, height, OIIO::TypeDesc::UINT8, p8.data());
   CHECK(libpng8.find("IDAT", libpng8.find("IDAT") + 4) != std::string::npos);
   CHECK(Decode<std::uint8_t>(libpng8, width, height) == p8);
-  const std::vector<std::uint16_t> p16 = Pixels<std::uint16_t>(width, height, 5);
+  const std::vector<std::uint16_t> p16 = TestPixels<std::uint16_t>(width, height, 1, 65535);
   CHECK(Decode<std::uint16_t>(LibpngPng(width, height, OIIO::TypeDesc::UINT16, p16.data()), width, height) == p16);
-  const std::vector<std::uint8_t> small = Pixels<std::uint8_t>(9, 4, 1);
+  const std::vector<std::uint8_t> small = TestPixels<std::uint8_t>(9, 4, 1, 255);
   // Ancillary chunks between the IDATs' end and IEND are skipped.
   std::string text;
   PutChunk(text, "tEXt", std::string("Comment\0hi", 10));
@@ -144,7 +130,7 @@ TEST_CASE("ReadPngHeader: colour, palette and interlaced PNGs are not plain grey
 }
 
 TEST_CASE("DecodeGreyPng: malformed PNGs are input errors naming the file", "[png]") {
-  const std::vector<std::uint8_t> p = Pixels<std::uint8_t>(9, 4, 1);
+  const std::vector<std::uint8_t> p = TestPixels<std::uint8_t>(9, 4, 1, 255);
   const std::string good = HandPng(9, 4, Unfiltered(p, 9, 4));
   REQUIRE(Decode<std::uint8_t>(good, 9, 4) == p);
   const auto fails = [](const std::string& png, const std::string& message) {

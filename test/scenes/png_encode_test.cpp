@@ -8,10 +8,12 @@
 #include <OpenImageIO/filesystem.h>
 #include <OpenImageIO/imageio.h>
 
+#include "test/scenes/png_test_pixels.h"
+
 namespace semnav::scenes {
 namespace {
 
-// Decodes PNG bytes with OpenImageIO's PNG reader (the reader sim/drive/drive_reader uses).
+// Decodes PNG bytes with OpenImageIO's PNG reader (libpng), a decoder independent of ours.
 template <typename T>
 std::vector<T> DecodePng(const std::vector<std::uint8_t>& png, int width, int height,
                          int channels) {
@@ -34,28 +36,6 @@ std::vector<T> DecodePng(const std::vector<std::uint8_t>& png, int width, int he
   REQUIRE(in->read_image(0, 0, 0, channels, format, pixels.data()));
   return pixels;
 }
-
-// Deterministic pixels with flat runs, ramps, edges and noise, so every filter branch (left,
-// up, up-left predictors, wrap-around of the byte arithmetic) is exercised.
-template <typename T>
-std::vector<T> TestPixels(int width, int height, int channels, std::uint32_t max_value) {
-  std::vector<T> pixels(static_cast<std::size_t>(width) * height * channels);
-  std::uint32_t state = 12345;
-  for (std::size_t i = 0; i < pixels.size(); ++i) {
-    state = state * 1664525u + 1013904223u;
-    const std::size_t x = (i / channels) % width, y = i / channels / width;
-    std::uint32_t v = 0;
-    if (y % 4 == 0) v = static_cast<std::uint32_t>(x * 37 + y);          // ramp
-    else if (y % 4 == 1) v = (x < static_cast<std::size_t>(width) / 2) ? 0 : max_value;  // edge
-    else if (y % 4 == 2) v = state >> 8;                                  // noise
-    else v = 7;                                                           // flat
-    pixels[i] = static_cast<T>(v % (max_value + 1));
-  }
-  return pixels;
-}
-
-const PngFilter kFilters[] = {PngFilter::kNone, PngFilter::kSub, PngFilter::kUp,
-                              PngFilter::kAverage, PngFilter::kPaeth, PngFilter::kAdaptive};
 
 TEST_CASE("EncodePng: 8-bit images of 1..4 channels decode to the same pixels", "[png]") {
   const int width = 37, height = 11;
