@@ -25,4 +25,3 @@ endforeach()
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/scripts/CMakeLists.txt)
   add_subdirectory(scripts)
 endif()
-

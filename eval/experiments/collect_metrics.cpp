@@ -5,6 +5,7 @@
 #include <map>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "eval/experiments/internal/result_tables.h"
 #include "eval/experiments/internal/step_results.h"
@@ -91,24 +92,26 @@ json SweepJson(const ExperimentOptions& options, const ExperimentPlan& plan, con
   return {{"points", points}, {"curves", curve_json}};
 }
 
-// The camera frames of the drive step `i` covers: its own when it is a drive step, else its
-// first direct input that is one; empty without such a finished drive. A step with a frame
-// stride (features, segmentation) still counts the whole drive: frames/s in the report is the
-// rate at which a step gets through a drive.
-std::optional<std::size_t> StepFrames(const ExperimentPlan& plan, const RunStepsSummary& summary, std::size_t i) {
+// The camera frames of each step's drive: a drive step's own, else those of its first direct
+// input that is a drive step; empty without such a finished drive. Each drive folder is read
+// once. A step with a frame stride (features, segmentation) still counts the whole drive:
+// frames/s in the report is the rate at which a step gets through a drive.
+std::vector<std::optional<std::size_t>> StepFrames(const ExperimentPlan& plan, const RunStepsSummary& summary) {
   const auto& all = plan.steps.steps();
-  std::optional<std::size_t> drive;
-  if (all[i].kind == "drive") {
-    drive = i;
-  } else {
+  std::vector<std::optional<std::size_t>> frames(all.size());
+  for (std::size_t i = 0; i < all.size(); ++i) {
+    const StepOutcome& o = summary.outcomes.at(i);
+    if (all[i].kind == "drive" && (o.status == StepStatus::kRan || o.status == StepStatus::kCached)) {
+      frames[i] = DriveFrameCount(o.dir / "drive");
+    }
+  }
+  for (std::size_t i = 0; i < all.size(); ++i) {
+    if (all[i].kind == "drive") continue;
     const auto it = std::find_if(all[i].inputs.begin(), all[i].inputs.end(),
                                  [&](std::size_t in) { return all[in].kind == "drive"; });
-    if (it != all[i].inputs.end()) drive = *it;
+    if (it != all[i].inputs.end()) frames[i] = frames[*it];
   }
-  if (!drive) return std::nullopt;
-  const StepOutcome& o = summary.outcomes.at(*drive);
-  if (o.status != StepStatus::kRan && o.status != StepStatus::kCached) return std::nullopt;
-  return DriveFrameCount(o.dir / "drive");
+  return frames;
 }
 
 }  // namespace
@@ -120,12 +123,13 @@ json CollectMetrics(const ExperimentOptions& options, const ExperimentPlan& plan
   json flat = json::object();
   json steps = json::array();
   const auto& all = plan.steps.steps();
+  const std::vector<std::optional<std::size_t>> frames = StepFrames(plan, summary);
   for (std::size_t i = 0; i < all.size(); ++i) {
     const StepOutcome& o = summary.outcomes.at(i);
     json s = {{"label", all[i].label}, {"kind", all[i].kind}, {"hash", all[i].hash},
               {"dir", o.dir.string()}, {"status", StatusName(o.status)}, {"wall_s", o.wall_s},
               {"cpu_s", o.cpu_s}, {"peak_rss_mb", o.peak_rss_mb}};
-    if (const std::optional<std::size_t> frames = StepFrames(plan, summary, i)) s["frames"] = *frames;
+    if (frames[i]) s["frames"] = *frames[i];
     if (o.status == StepStatus::kSkipped) {
       s["message"] = "needs '" + o.blocked_by + "', which failed: " + o.message;
     } else if (!o.message.empty()) {
