@@ -25,9 +25,9 @@ std::string Read(const std::filesystem::path& path, std::size_t cap) {
 }
 
 // The frames, labels and ids the drive writer makes (plain grey PNGs of the expected size and
-// depth) are decoded by scenes::DecodeGreyPng, 2.5x faster than OpenImageIO's libpng reader
-// on a frame image and 10x on a label map (docs/performance.md); any other PNG goes to
-// OpenImageIO, which converts what it can and names what does not match.
+// depth) are decoded by scenes::DecodeGreyPng, faster than OpenImageIO's libpng reader
+// (docs/performance.md, "Reading drives"); any other PNG goes to OpenImageIO, which converts
+// what it can and names what does not match.
 template <typename Pixel>
 Image<Pixel> DecodePng(const std::string& bytes, const std::string& source, int width,
                        int height, OIIO::TypeDesc type) {
